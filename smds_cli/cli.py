@@ -1,0 +1,278 @@
+"""The ``smds`` command line: each command parses its options, calls one library function and
+renders the result. This is the only module that imports typer or rich."""
+
+from __future__ import annotations
+
+import enum
+import functools
+import sys
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+from typing import Annotated, Optional
+
+import pandas as pd
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from smds_cli import __version__
+from smds_cli.comparison import comparison_layouts, compare
+from smds_cli.describe import rule_grid, rules_table, summary_lines, variables_table
+from smds_cli.errors import InputDataError, SmdsError
+from smds_cli.files import write_text_atomic
+from smds_cli.fis_eval import evaluate_table
+from smds_cli.human_table import read_human_table
+from smds_cli.loading import dataset_path, load_fis, save_fis
+from smds_cli.simulation import (
+    GRASP_COFS,
+    PAPER_COFS,
+    PAPER_WEIGHTS_GF,
+    GraspSettings,
+    grasp_layouts,
+    grasp_summary,
+    lift_layouts,
+    simulate_grasp,
+    simulate_lift,
+)
+from smds_cli.tables import displayed, render, to_csv, to_json
+
+app = typer.Typer(
+    name="smds",
+    help="Fuzzy safety-margin derivation for grip-force control (Islek & Ozdemir): analyse human "
+    "grip-lift trials, build and run the SMDS, compare it with people.",
+    no_args_is_help=True,
+    add_completion=False,
+    rich_markup_mode=None,
+    pretty_exceptions_enable=False,
+)
+fis_app = typer.Typer(help="Show, convert and evaluate fuzzy system files (.json or MATLAB .fis).",
+                      no_args_is_help=True, rich_markup_mode=None)
+app.add_typer(fis_app, name="fis")
+
+class _Consoles:
+    """Consoles made when used, so that they write to the sys.stdout / sys.stderr of the moment;
+    tables piped to a file get a wide page instead of being cut to 80 columns."""
+
+    @property
+    def out(self) -> Console:
+        return Console(highlight=False, width=None if sys.stdout.isatty() else 160)
+
+    @property
+    def err(self) -> Console:
+        return Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+consoles = _Consoles()
+
+
+class OutputFormat(str, enum.Enum):
+    table = "table"
+    csv = "csv"
+    json = "json"
+    markdown = "markdown"
+    latex = "latex"
+
+
+class SimulationMode(str, enum.Enum):
+    lift = "lift"
+    grasp = "grasp"
+
+
+FisOption = Annotated[str, typer.Option("--fis", help="Fuzzy system: a preset name (paper) or a .json/.fis file.")]
+FormatOption = Annotated[OutputFormat, typer.Option("--format", "-f", help="Output format: a terminal table, or csv, json, markdown, latex.")]
+OutOption = Annotated[Optional[Path], typer.Option("--out", "-o", help="Write the output to this file (atomically) instead of the terminal.")]
+
+
+def handle_errors(command: Callable) -> Callable:
+    """Turn library errors into one line on stderr and exit code 1; show warnings as lines."""
+
+    @functools.wraps(command)
+    def wrapper(*args, **kwargs):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                return command(*args, **kwargs)
+            except SmdsError as error:
+                consoles.err.print(f"error: {error}", markup=False)
+                raise typer.Exit(1) from None
+            except OSError as error:
+                where = f"{error.filename}: " if error.filename else ""
+                consoles.err.print(f"error: {where}{error.strerror or error}", markup=False)
+                raise typer.Exit(1) from None
+            finally:
+                for message in dict.fromkeys(str(w.message) for w in caught):
+                    consoles.err.print(f"warning: {message}", markup=False)
+
+    return wrapper
+
+
+def parse_numbers(text: Optional[str], option: str, default: tuple[float, ...]) -> tuple[float, ...]:
+    """A comma-separated list of numbers from an option, or the default."""
+    if text is None:
+        return default
+    values = []
+    for token in text.replace(";", ",").split(","):
+        token = token.strip()
+        try:
+            values.append(float(token))
+        except ValueError:
+            raise InputDataError(f"{option}: expected comma-separated numbers, but got {token!r}") from None
+    return tuple(values)
+
+
+def print_table(table: pd.DataFrame, title: str | None = None) -> None:
+    """A displayed (string) table on the terminal."""
+    shown = Table(title=title, title_justify="left", show_lines=False)
+    for column in table.columns:
+        shown.add_column(str(column), justify="left" if table[column].dtype == object and column == table.columns[0] else "right")
+    for row in table.itertuples(index=False):
+        shown.add_row(*[str(v) for v in row])
+    consoles.out.print(shown)
+
+
+def emit(tidy: pd.DataFrame | dict, layouts: list[tuple[str, pd.DataFrame]], fmt: OutputFormat,
+         out: Optional[Path]) -> None:
+    """Write the machine table (csv/json) or the people layouts (table/markdown/latex)."""
+    if fmt is OutputFormat.table:
+        if out is not None:
+            text = "\n".join(render(layout, "markdown", title, layout) for title, layout in layouts)
+            write_text_atomic(out, text)
+            consoles.err.print(f"wrote {out}")
+            return
+        for title, layout in layouts:
+            print_table(layout, title)
+        return
+    if fmt is OutputFormat.csv:
+        text = to_csv(tidy if isinstance(tidy, pd.DataFrame) else next(iter(tidy.values())))
+    elif fmt is OutputFormat.json:
+        text = to_json(tidy)
+    else:
+        text = "\n".join(render(layout, fmt.value, title, layout) for title, layout in layouts)
+    if out is None:
+        sys.stdout.write(text)
+    else:
+        write_text_atomic(out, text)
+        consoles.err.print(f"wrote {out}")
+
+
+def version_callback(value: bool) -> None:
+    if value:
+        typer.echo(f"smds {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main(
+    version: Annotated[bool, typer.Option("--version", callback=version_callback, is_eager=True,
+                                          help="Print the version and exit.")] = False,
+) -> None:
+    """Fuzzy safety-margin derivation for grip-force control."""
+
+
+@app.command()
+@handle_errors
+def simulate(
+    fis: FisOption = "paper",
+    mode: Annotated[SimulationMode, typer.Option(help="lift: Tables 7-8 (Figure 14); grasp: the closed loop of Table 6 and Figures 12-13.")] = SimulationMode.lift,
+    weights: Annotated[Optional[str], typer.Option(help="lift: object weights in gf, comma-separated.")] = None,
+    cofs: Annotated[Optional[str], typer.Option("--cofs", help="lift: coefficients of friction, comma-separated.")] = None,
+    cof: Annotated[Optional[str], typer.Option("--cof", help="grasp: one CoF or a comma-separated list.")] = None,
+    initial_grip_gf: Annotated[float, typer.Option(help="grasp: grip force at the start.")] = 20.0,
+    step_s: Annotated[float, typer.Option(help="grasp: time per control step.")] = 0.2,
+    grip_limit_gf: Annotated[float, typer.Option(help="grasp: stop when the grip force reaches this.")] = 2800.0,
+    weight_limit_gf: Annotated[float, typer.Option(help="grasp: stop when the tangential force reaches this.")] = 900.0,
+    max_steps: Annotated[int, typer.Option(help="grasp: stop after this many steps in any case.")] = 1000,
+    fmt: FormatOption = OutputFormat.table,
+    out: OutOption = None,
+) -> None:
+    """Run an SMDS as a grip-force controller: the lifting derivation or the closed grasp loop.
+
+    Example: smds simulate --mode grasp --cof 0.21 --format csv --out loop.csv
+    """
+    system = load_fis(fis)
+    if mode is SimulationMode.lift:
+        lift = simulate_lift(system, parse_numbers(weights, "--weights", PAPER_WEIGHTS_GF),
+                             parse_numbers(cofs, "--cofs", PAPER_COFS))
+        emit(lift, lift_layouts(lift), fmt, out)
+        return
+    settings = GraspSettings(initial_grip_gf, step_s, grip_limit_gf, weight_limit_gf, max_steps)
+    series = simulate_grasp(system, parse_numbers(cof, "--cof", GRASP_COFS), settings)
+    summary = grasp_summary(series, settings)
+    layouts = grasp_layouts(series, summary)
+    if fmt is OutputFormat.table or out is None and fmt in (OutputFormat.markdown, OutputFormat.latex):
+        emit(series, layouts, fmt, out)
+    else:
+        emit(series if fmt is OutputFormat.csv else {"series": series, "summary": summary}, layouts, fmt, out)
+        if out is not None:
+            print_table(layouts[0][1], layouts[0][0])
+
+
+@app.command(name="compare")
+@handle_errors
+def compare_command(
+    human: Annotated[Optional[Path], typer.Option(help="Human optimum table (optimum.csv from smds analyze); default: the paper's Tables 3-4.")] = None,
+    fis: FisOption = "paper",
+    fmt: FormatOption = OutputFormat.table,
+    out: OutOption = None,
+) -> None:
+    """Human against SMDS at the human measurement points (Table 9), with error figures.
+
+    Example: smds compare --human reports/analysis/optimum.csv --fis smds.json
+    """
+    table = read_human_table(human if human is not None else dataset_path("paper", "human_optimum.csv"))
+    result = compare(load_fis(fis), table)
+    tidy = result.points if fmt is OutputFormat.csv else {"points": result.points, "figures": result.figures,
+                                                          "left_out": result.left_out}
+    # The paper's wide Table 9 has 17 columns: on a terminal it is shown one row per point.
+    emit(tidy, comparison_layouts(result, wide=fmt is not OutputFormat.table), fmt, out)
+
+
+@fis_app.command("show")
+@handle_errors
+def fis_show(
+    system_file: Annotated[str, typer.Argument(metavar="FILE", help="A preset name (paper) or a .json/.fis file.")],
+    fmt: FormatOption = OutputFormat.table,
+) -> None:
+    """Print a fuzzy system: its methods, variables with their terms, and its rule table.
+
+    Example: smds fis show paper
+    """
+    system = load_fis(system_file)
+    grid = rule_grid(system)
+    layouts = [("Variables and terms", variables_table(system)),
+               ("Rule table (Table 5 layout)", grid) if grid is not None else ("Rules", rules_table(system))]
+    if fmt is OutputFormat.table:
+        for line in summary_lines(system):
+            consoles.out.print(line, markup=False)
+    emit({"variables": variables_table(system), "rules": rules_table(system)}, layouts, fmt, None)
+
+
+@fis_app.command("convert")
+@handle_errors
+def fis_convert(
+    source: Annotated[str, typer.Argument(metavar="IN", help="A preset name or a .json/.fis file.")],
+    target: Annotated[Path, typer.Argument(metavar="OUT", help="The file to write, .json or .fis.")],
+) -> None:
+    """Convert a fuzzy system between smds JSON and MATLAB .fis.
+
+    Example: smds fis convert paper smds.fis
+    """
+    save_fis(load_fis(source), target)
+    consoles.err.print(f"wrote {target}")
+
+
+@fis_app.command("eval")
+@handle_errors
+def fis_eval(
+    system_file: Annotated[str, typer.Argument(metavar="FILE", help="A preset name or a .json/.fis file.")],
+    inputs: Annotated[Path, typer.Option(help="CSV whose header names the system's inputs.")],
+    fmt: FormatOption = OutputFormat.table,
+    out: OutOption = None,
+) -> None:
+    """Evaluate a fuzzy system on a CSV of inputs, as MATLAB's evalfis.
+
+    Example: smds fis eval paper --inputs cases.csv --format csv --out outputs.csv
+    """
+    result = evaluate_table(load_fis(system_file), inputs)
+    emit(result, [("Outputs", displayed(result, {c: 3 for c in result.columns}))], fmt, out)

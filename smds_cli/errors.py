@@ -1,0 +1,39 @@
+"""The one exception family of smds; the CLI turns these into one-line messages."""
+
+from __future__ import annotations
+
+
+class SmdsError(Exception):
+    """Base of every error smds raises on purpose."""
+
+
+class FisFormatError(SmdsError):
+    """A fuzzy system file (.fis or JSON) is malformed or uses something unsupported."""
+
+
+class SystemDefinitionError(SmdsError):
+    """A fuzzy system is inconsistent (unknown term, bad parameters, bad method)."""
+
+
+class InputDataError(SmdsError):
+    """A table or list given by the user does not hold what was expected."""
+
+
+class TrialSetError(SmdsError):
+    """A trial set (trials.csv and its logs) cannot be used."""
+
+
+class DesignError(SmdsError):
+    """A fuzzy system cannot be designed from the given human table."""
+
+
+class SmdsWarning(UserWarning):
+    """Base of the warnings smds emits."""
+
+
+class NoRuleFiredWarning(SmdsWarning):
+    """No rule fired for some case; the output is the middle of its range, as MATLAB does."""
+
+
+class InputRangeWarning(SmdsWarning):
+    """An input lies outside its variable's declared range; it was evaluated as it is."""

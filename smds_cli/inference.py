@@ -1,0 +1,473 @@
+"""Fuzzy inference with MATLAB's evalfis semantics, on whole numpy arrays.
+
+Mamdani: fuzzify, fire each rule (AND/OR, NOT, don't care, weight), imply onto the output
+term sampled at ``points`` evenly spaced values of the output range (both ends included),
+aggregate, and defuzzify on those samples; the centroid is ``sum(x*mu)/sum(mu)`` exactly as
+MATLAB's discrete sum, which is what reproduces the paper's Table 7. Sugeno: weighted average
+or weighted sum of constant or linear rule outputs.
+
+Speed comes from sparsity: for any one input only a few rules fire, so cases are grouped by
+which implied sets are active and each group is aggregated only on the sample points those
+sets reach. Points outside add zero to every sum the defuzzifiers take, so the result is the
+dense one.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from functools import cached_property
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from smds_cli.errors import InputDataError, InputRangeWarning, NoRuleFiredWarning
+from smds_cli.membership import membership
+from smds_cli.system import FuzzySystem
+
+if TYPE_CHECKING:
+    from smds_cli.single_case import ScalarPlan
+
+CHUNK_ROWS = 16384  # rows per pass: small enough that the term matrix stays in cache
+_TRAPEZOIDS = ("trimf", "trapmf")
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """What one call of the evaluator found, one row per case.
+
+    ``outputs`` (n, outputs); ``firing_strengths`` (n, rules), weight included;
+    ``no_rule_fired`` (n, outputs), where the output is the middle of its range;
+    ``out_of_range`` (n, inputs), inputs outside their declared range (evaluated as they are).
+    """
+
+    outputs: np.ndarray
+    firing_strengths: np.ndarray
+    no_rule_fired: np.ndarray
+    out_of_range: np.ndarray
+
+
+@dataclass(frozen=True)
+class OutputPlan:
+    """One output's implied sets: which rules feed each and its shape on the sample points."""
+
+    sample_x: np.ndarray        # (points,)
+    group_rules: tuple[np.ndarray, ...]  # rule indices feeding each implied set
+    group_table: np.ndarray     # (groups, points) membership of each set's term
+    group_span: np.ndarray      # (groups, 2) first and past-last sample point where table > 0
+    sugeno_terms: np.ndarray    # (rules, inputs + 1) linear coefficients, Sugeno only
+    midpoint: float
+
+    @property
+    def spans(self) -> list[tuple[int, int]]:
+        return [tuple(span) for span in self.group_span.tolist()]
+
+
+@dataclass(frozen=True)
+class CompiledSystem:
+    """A fuzzy system as arrays: input term parameters, rule gather indices, output plans."""
+
+    trapezoid_params: tuple[np.ndarray, ...]   # per input: (6, trapezoid terms) a b c d rise fall
+    trapezoid_rows: tuple[np.ndarray, ...]     # per input: rows of those terms in the term matrix
+    other_terms: tuple[tuple[int, int, str, tuple[float, ...]], ...]  # (input, row, shape, params)
+    n_terms: int
+    term_offsets: tuple[int, ...]  # first row of each input's terms, and the total
+    antecedent_rows: np.ndarray  # (rules, inputs) rows of the literal matrix
+    and_rules: np.ndarray        # (rules,) bool
+    weights: np.ndarray          # (rules,)
+    weighted: bool               # any weight below 1
+    input_ranges: np.ndarray     # (inputs, 2)
+    plans: tuple[OutputPlan, ...]
+
+    @cached_property
+    def scalar(self) -> ScalarPlan:
+        """The same arrays as Python lists, for the one-case path."""
+        from smds_cli.single_case import scalar_plan
+
+        return scalar_plan(self)
+
+
+def _trapezoid_rows(variable_terms, offset):
+    """Rows and (4, terms) parameters of a variable's trimf/trapmf terms, shoulders normalised.
+
+    trimf [a, b, c] is trapmf [a, b, b, c]; an infinite foot makes its whole flank 1, which
+    the evaluator gets by moving the shoulder to the same infinity; an equal pair (a == b,
+    c == d) gets a denominator of 1 that is never used, so no NaN can arise.
+    """
+    rows, params = [], []
+    for index, term in enumerate(variable_terms):
+        if term.shape in _TRAPEZOIDS:
+            a, b, c, d = term.params if term.shape == "trapmf" else (term.params[0], term.params[1], term.params[1], term.params[2])
+            if a == -np.inf:
+                b = -np.inf
+            if d == np.inf:
+                c = np.inf
+            rows.append(offset + index)
+            params.append((a, b, c, d, b - a if b != a else 1.0, d - c if d != c else 1.0))
+    return np.array(rows, dtype=np.intp), np.array(params, dtype=float).reshape(-1, 6).T.copy()
+
+
+def _output_plan(system: FuzzySystem, output: int) -> OutputPlan:
+    variable = system.outputs[output]
+    low, high = variable.range
+    step = (high - low) / (system.points - 1)
+    sample_x = low + step * np.arange(system.points)
+    consequents = np.array([rule.consequent[output] for rule in system.rules], dtype=int).reshape(-1)
+    feeding = np.flatnonzero(consequents != 0)
+    if system.type == "sugeno" or system.aggregation != "max":
+        # Each rule is its own implied set; only max aggregation lets rules sharing a term merge.
+        literals = [(int(consequents[r]),) for r in feeding]
+        group_rules = tuple(np.array([r]) for r in feeding)
+    else:
+        literals = sorted({int(consequents[r]) for r in feeding})
+        group_rules = tuple(feeding[consequents[feeding] == lit] for lit in literals)
+        literals = [(lit,) for lit in literals]
+    sugeno_terms = np.zeros((len(system.rules), len(system.inputs) + 1))
+    if system.type == "sugeno":
+        for r in feeding:
+            term = variable.terms[consequents[r] - 1]
+            sugeno_terms[r, -1] = term.params[-1]
+            if term.shape == "linear":
+                sugeno_terms[r, :-1] = term.params[:-1]
+        table = np.zeros((len(group_rules), system.points))
+    else:
+        rows = []
+        for (lit,) in literals:
+            mu = variable.terms[abs(lit) - 1].membership(sample_x)
+            rows.append(1.0 - mu if lit < 0 else mu)
+        table = np.array(rows, dtype=float).reshape(-1, system.points)
+    span = np.zeros((len(group_rules), 2), dtype=np.intp)
+    for g, row in enumerate(table):
+        reached = np.flatnonzero(row > 0)
+        span[g] = (reached[0], reached[-1] + 1) if reached.size else (0, 0)
+    return OutputPlan(sample_x, group_rules, table, span, sugeno_terms, (low + high) / 2.0)
+
+
+def compile_system(system: FuzzySystem) -> CompiledSystem:
+    """Turn a system's records into the arrays :func:`evaluate` uses."""
+    offsets = np.cumsum([0] + [len(v.terms) for v in system.inputs])
+    n_terms = int(offsets[-1])
+    trapezoid_rows, trapezoid_params, other_terms = [], [], []
+    for i, variable in enumerate(system.inputs):
+        rows, params = _trapezoid_rows(variable.terms, offsets[i])
+        trapezoid_rows.append(rows)
+        trapezoid_params.append(params)
+        other_terms += [
+            (i, int(offsets[i] + k), t.shape, t.params) for k, t in enumerate(variable.terms) if t.shape not in _TRAPEZOIDS
+        ]
+    # Literal matrix rows: degrees, then complements (NOT), then a row of ones and one of zeros
+    # (don't care is 1 under AND and 0 under OR, as in MATLAB).
+    antecedent_rows = np.zeros((len(system.rules), len(system.inputs)), dtype=np.intp)
+    for r, rule in enumerate(system.rules):
+        for i, index in enumerate(rule.antecedent):
+            if index > 0:
+                antecedent_rows[r, i] = offsets[i] + index - 1
+            elif index < 0:
+                antecedent_rows[r, i] = n_terms + offsets[i] - index - 1
+            else:
+                antecedent_rows[r, i] = 2 * n_terms + (0 if rule.connective == "and" else 1)
+    return CompiledSystem(
+        trapezoid_params=tuple(trapezoid_params),
+        trapezoid_rows=tuple(trapezoid_rows),
+        other_terms=tuple(other_terms),
+        n_terms=n_terms,
+        term_offsets=tuple(int(o) for o in offsets),
+        antecedent_rows=antecedent_rows,
+        and_rules=np.array([rule.connective == "and" for rule in system.rules], dtype=bool),
+        weights=np.array([rule.weight for rule in system.rules], dtype=float),
+        weighted=any(rule.weight != 1 for rule in system.rules),
+        input_ranges=np.array([v.range for v in system.inputs], dtype=float).reshape(-1, 2),
+        plans=tuple(_output_plan(system, o) for o in range(len(system.outputs))),
+    )
+
+
+def _trapezoids(x: np.ndarray, params: np.ndarray) -> np.ndarray:
+    """MATLAB trapmf for many terms at once: (terms, n) degrees of x (n,) in each term."""
+    a, b, c, d, rise, fall = (p[:, None] for p in params)
+    left = np.where(x >= b, 1.0, np.where(x < a, 0.0, (x - a) / rise))
+    right = np.where(x <= c, 1.0, np.where(x > d, 0.0, (d - x) / fall))
+    return np.minimum(left, right)
+
+
+def _literal_matrix(compiled: CompiledSystem, inputs_t: np.ndarray) -> np.ndarray:
+    """(2 * terms + 2, n): every input term's degree, its complement, ones and zeros."""
+    n = inputs_t.shape[1]
+    k = compiled.n_terms
+    literals = np.empty((2 * k + 2, n))
+    for i, (rows, params) in enumerate(zip(compiled.trapezoid_rows, compiled.trapezoid_params)):
+        if rows.size:
+            literals[rows] = _trapezoids(inputs_t[i], params)
+    for i, row, shape, params in compiled.other_terms:
+        literals[row] = membership(shape, inputs_t[i], params)
+    np.subtract(1.0, literals[:k], out=literals[k : 2 * k])
+    literals[2 * k] = 1.0
+    literals[2 * k + 1] = 0.0
+    return literals
+
+
+def _fire(system: FuzzySystem, compiled: CompiledSystem, literals: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """(rules, n) firing strengths, rule weights applied; written into ``out`` when given."""
+    rows = compiled.antecedent_rows
+    strengths = np.empty((rows.shape[0], literals.shape[1])) if out is None else out
+    if rows.shape[0] == 0:
+        return strengths
+    and_rules = compiled.and_rules
+    if and_rules.all() and rows.shape[1] > 1:
+        combine = np.minimum if system.and_method == "min" else np.multiply
+        combine(literals[rows[:, 0]], literals[rows[:, 1]], out=strengths)
+        for i in range(2, rows.shape[1]):
+            combine(strengths, literals[rows[:, i]], out=strengths)
+    elif and_rules.all():
+        strengths[...] = literals[rows[:, 0]]
+    else:
+        and_degrees = or_degrees = literals[rows[:, 0]]
+        for i in range(1, rows.shape[1]):
+            following = literals[rows[:, i]]
+            and_degrees = np.minimum(and_degrees, following) if system.and_method == "min" else and_degrees * following
+            if system.or_method == "max":
+                or_degrees = np.maximum(or_degrees, following)
+            else:
+                or_degrees = or_degrees + following - or_degrees * following
+        strengths[...] = np.where(and_rules[:, None], and_degrees, or_degrees)
+    if compiled.weighted:
+        strengths *= compiled.weights[:, None]
+    return strengths
+
+
+def _aggregate_into(system: FuzzySystem, aggregated: np.ndarray, strength: np.ndarray, table_row: np.ndarray) -> None:
+    """Imply one set (strength per case) onto its sampled term and aggregate it in place."""
+    implied = np.minimum(strength[:, None], table_row) if system.implication == "min" else strength[:, None] * table_row
+    if system.aggregation == "max":
+        np.maximum(aggregated, implied, out=aggregated)
+    elif system.aggregation == "sum":
+        aggregated += implied
+    else:  # MATLAB's probor, (a + b) - a b, in that order so that ties at the maximum agree
+        aggregated[...] = aggregated + implied - aggregated * implied
+
+
+def _implied(system: FuzzySystem, strengths: np.ndarray, table: np.ndarray) -> np.ndarray:
+    """Aggregated membership (cases, points) of implied sets with strengths (sets, cases)."""
+    aggregated = np.zeros((strengths.shape[1], table.shape[1]))
+    for strength, row in zip(strengths, table):
+        _aggregate_into(system, aggregated, strength, row)
+    return aggregated
+
+
+def defuzzify(method: str, x: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    """Crisp values (cases,) of sampled fuzzy sets mu (cases, points) on x (points,), as MATLAB.
+
+    centroid: sum(x mu) / sum(mu); bisector: the first sample where the running sum of mu
+    reaches half its total; mom: mean of the samples at the maximum; som / lom: the sample at
+    the maximum smallest / largest in magnitude. Rows whose mu sums to 0 give NaN.
+    """
+    if mu.shape[1] == 0:
+        return np.full(mu.shape[0], np.nan)
+    total = mu.sum(axis=1)
+    empty = total == 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if method == "centroid":
+            result = (mu @ x) / total
+        elif method == "bisector":
+            reached = np.cumsum(mu, axis=1) >= (total / 2.0)[:, None]
+            result = x[np.argmax(reached, axis=1)]
+        else:
+            at_max = mu == mu.max(axis=1, keepdims=True)
+            if method == "mom":
+                result = (at_max @ x) / at_max.sum(axis=1)
+            else:
+                magnitude = np.where(at_max, np.abs(x), np.inf if method == "som" else -np.inf)
+                pick = np.argmin(magnitude, axis=1) if method == "som" else np.argmax(magnitude, axis=1)
+                result = x[pick]
+    return np.where(empty, np.nan, result)
+
+
+def _group_codes(active: np.ndarray) -> np.ndarray:
+    """One integer per case whose bits say which implied sets are active."""
+    n_groups = active.shape[0]
+    dtype = np.uint16 if n_groups <= 16 else np.uint64
+    codes = np.zeros(active.shape[1], dtype=dtype)
+    for g in range(n_groups):
+        codes |= active[g].astype(dtype) << dtype(g)
+    return codes
+
+
+def _set_strengths(plan: OutputPlan, firing: np.ndarray) -> np.ndarray:
+    """(sets, n): each implied set's strength, the strongest of the rules feeding it."""
+    strengths = np.empty((len(plan.group_rules), firing.shape[1]))
+    for g, rules in enumerate(plan.group_rules):
+        strengths[g] = firing[rules[0]]
+        for r in rules[1:]:
+            np.maximum(strengths[g], firing[r], out=strengths[g])
+    return strengths
+
+
+def _patterns(active: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Cases grouped by which implied sets are active: (active sets, case indices) pairs."""
+    n_groups, n = active.shape
+    if n_groups > 63:
+        return [(np.ones(n_groups, bool), np.flatnonzero(active.any(axis=0)))]
+    codes = _group_codes(active)
+    order = np.argsort(codes, kind="stable")  # a radix sort for 16-bit codes
+    sorted_codes = codes[order]
+    starts = np.flatnonzero(np.r_[True, sorted_codes[1:] != sorted_codes[:-1]])
+    bounds = np.r_[starts, n]
+    return [
+        (active[:, order[start]], order[start:stop])
+        for start, stop in zip(bounds[:-1], bounds[1:])
+        if sorted_codes[start] != 0
+    ]
+
+
+def _mamdani_output(system: FuzzySystem, plan: OutputPlan, firing: np.ndarray) -> np.ndarray:
+    """Crisp values (n,) of one Mamdani output; NaN where no rule fired.
+
+    1. Strength of each implied set: the strongest rule feeding it.
+    2. Group the cases by the sets active for them.
+    3. Per group, aggregate on the span of sample points the active sets reach, defuzzify there.
+    """
+    n = firing.shape[1]
+    result = np.full(n, np.nan)
+    if not plan.group_rules:
+        return result
+    strengths = _set_strengths(plan, firing)
+    for groups, cases in _patterns(strengths > 0):
+        members = np.flatnonzero(groups)
+        low = plan.group_span[members, 0].min()
+        high = plan.group_span[members, 1].max()
+        aggregated = np.zeros((cases.size, high - low))
+        for g in members:
+            start, stop = plan.group_span[g]
+            _aggregate_into(system, aggregated[:, start - low : stop - low], strengths[g, cases],
+                            plan.group_table[g, start:stop])
+        result[cases] = defuzzify(system.defuzzification, plan.sample_x[low:high], aggregated)
+    return result
+
+
+def _sugeno_output(system: FuzzySystem, plan: OutputPlan, firing: np.ndarray, inputs_t: np.ndarray) -> np.ndarray:
+    """Crisp values (n,) of one Sugeno output; NaN where no rule fired (for wtaver and wtsum)."""
+    rules = np.concatenate(plan.group_rules) if plan.group_rules else np.zeros(0, dtype=np.intp)
+    weights = firing[rules]
+    levels = plan.sugeno_terms[rules, :-1] @ inputs_t + plan.sugeno_terms[rules, -1:]
+    total = weights.sum(axis=0)
+    weighted = (weights * levels).sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        result = weighted / total if system.defuzzification == "wtaver" else weighted
+    return np.where(total == 0, np.nan, result)
+
+
+def _check_inputs(system: FuzzySystem, inputs: np.ndarray) -> np.ndarray:
+    array = np.asarray(inputs, dtype=float)
+    if array.ndim == 1 and array.size == len(system.inputs):
+        array = array.reshape(1, -1)
+    if array.ndim != 2 or array.shape[1] != len(system.inputs):
+        names = ", ".join(v.name for v in system.inputs)
+        raise InputDataError(
+            f"expected inputs of shape (n, {len(system.inputs)}) for {names}, but got shape {array.shape}"
+        )
+    finite = all(map(math.isfinite, array[0].tolist())) if array.shape[0] == 1 else np.isfinite(array).all()
+    if not finite:
+        row, column = np.argwhere(~np.isfinite(array))[0]
+        raise InputDataError(f"input {system.inputs[column].name!r} in row {row + 1} is not a finite number")
+    return array
+
+
+def _warn(system: FuzzySystem, out_of_range: np.ndarray, no_rule_fired: np.ndarray, inputs: np.ndarray) -> None:
+    for i in np.flatnonzero(out_of_range.any(axis=0)):
+        variable = system.inputs[i]
+        bad = inputs[out_of_range[:, i], i]
+        warnings.warn(
+            f"{bad.size} value(s) of input {variable.name!r} outside its range {list(variable.range)} "
+            f"(first {bad[0]:g}); evaluated as they are",
+            InputRangeWarning,
+            stacklevel=4,
+        )
+    for o in np.flatnonzero(no_rule_fired.any(axis=0)):
+        warnings.warn(
+            f"no rule fired for output {system.outputs[o].name!r} in {int(no_rule_fired[:, o].sum())} case(s); "
+            "output set to the middle of its range",
+            NoRuleFiredWarning,
+            stacklevel=4,
+        )
+
+
+def _evaluate_arrays(system: FuzzySystem, array: np.ndarray, keep_firing: bool) -> tuple[np.ndarray, np.ndarray | None]:
+    """Outputs (n, outputs) with NaN where no rule fired, and firing strengths (rules, n) if kept."""
+    compiled = system.compiled
+    n = array.shape[0]
+    outputs = np.empty((n, len(system.outputs)))
+    firing_all = np.empty((len(system.rules), n)) if keep_firing else None
+    buffer = None if keep_firing else np.empty((len(system.rules), min(n, CHUNK_ROWS)))
+    for start in range(0, n, CHUNK_ROWS):
+        chunk_t = np.ascontiguousarray(array[start : start + CHUNK_ROWS].T)
+        stop = start + chunk_t.shape[1]
+        out = firing_all[:, start:stop] if keep_firing else buffer[:, : stop - start]
+        firing = _fire(system, compiled, _literal_matrix(compiled, chunk_t), out=out)
+        for o, plan in enumerate(compiled.plans):
+            if system.type == "mamdani":
+                outputs[start:stop, o] = _mamdani_output(system, plan, firing)
+            else:
+                outputs[start:stop, o] = _sugeno_output(system, plan, firing, chunk_t)
+    return outputs, firing_all
+
+
+def _evaluate_single(system: FuzzySystem, array: np.ndarray, warn: bool, keep_firing: bool) -> Evaluation:
+    """One input row on Python floats (see :mod:`smds_cli.single_case`), same results."""
+    from smds_cli.single_case import evaluate_one
+
+    row = array[0].tolist()
+    values, firing = evaluate_one(system, row)
+    plans = system.compiled.plans
+    no_rule_fired = [value != value for value in values]  # NaN marks "no rule fired"
+    values = [plan.midpoint if empty else value for value, empty, plan in zip(values, no_rule_fired, plans)]
+    out_of_range = [not low <= x <= high for x, (low, high) in zip(row, system.compiled.scalar.input_ranges)]
+    evaluation = Evaluation(
+        np.array([values]),
+        np.array([firing]) if keep_firing else np.empty((1, 0)),
+        np.array([no_rule_fired]),
+        np.array([out_of_range]),
+    )
+    if warn and (any(no_rule_fired) or any(out_of_range)):
+        _warn(system, evaluation.out_of_range, evaluation.no_rule_fired, array)
+    return evaluation
+
+
+def evaluate(system: FuzzySystem, inputs: np.ndarray, *, warn: bool = True, keep_firing: bool = True) -> Evaluation:
+    """Evaluate a system on inputs (n, number of inputs), as MATLAB's evalfis.
+
+    1. Check the inputs are finite; flag those outside their ranges (they are not clipped).
+    2. Fuzzify every input term and fire every rule, weights applied.
+    3. Per output: aggregate the implied sets and defuzzify (Mamdani) or average (Sugeno).
+    4. Where no rule fired, return the middle of the output range and flag the case.
+
+    ``keep_firing=False`` skips keeping the (n, rules) firing strengths, which for a large
+    batch costs more memory traffic than the rest of the evaluation.
+    """
+    array = _check_inputs(system, inputs)
+    if array.shape[0] == 1:
+        return _evaluate_single(system, array, warn, keep_firing)
+    outputs, firing = _evaluate_arrays(system, array, keep_firing)
+    no_rule_fired = np.isnan(outputs)
+    if no_rule_fired.any():
+        midpoints = np.array([plan.midpoint for plan in system.compiled.plans])
+        outputs = np.where(no_rule_fired, midpoints, outputs)
+    ranges = system.compiled.input_ranges
+    out_of_range = (array < ranges[:, 0]) | (array > ranges[:, 1])
+    if warn and (no_rule_fired.any() or out_of_range.any()):
+        _warn(system, out_of_range, no_rule_fired, array)
+    strengths = firing.T if firing is not None else np.empty((array.shape[0], 0))
+    return Evaluation(outputs, strengths, no_rule_fired, out_of_range)
+
+
+def aggregated_membership(system: FuzzySystem, inputs: np.ndarray, output: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """The sample points and the aggregated output set (n, points) of a Mamdani system, densely.
+
+    This is what MATLAB's rule viewer draws before defuzzification; tests compare it with peers.
+    """
+    array = _check_inputs(system, inputs)
+    compiled = system.compiled
+    plan = compiled.plans[output]
+    firing = _fire(system, compiled, _literal_matrix(compiled, array.T))
+    if not plan.group_rules:
+        return plan.sample_x, np.zeros((array.shape[0], plan.sample_x.size))
+    return plan.sample_x, _implied(system, _set_strengths(plan, firing), plan.group_table)

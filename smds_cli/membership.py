@@ -1,0 +1,167 @@
+"""Membership functions with MATLAB Fuzzy Logic Toolbox definitions, evaluated on numpy arrays.
+
+Each function takes an array of crisp values and a parameter tuple in MATLAB's order and returns
+degrees in [0, 1] of the same shape. Edge cases (a == b shoulders, infinite parameters, points
+exactly on a breakpoint) follow MATLAB's ``trimf.m``, ``trapmf.m``, ... line for line.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Literal, get_args
+
+import numpy as np
+
+from smds_cli.errors import SystemDefinitionError
+
+Shape = Literal[
+    "trimf", "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf", "psigmf",
+    "smf", "zmf", "pimf", "constant", "linear",
+]
+SHAPES: tuple[str, ...] = get_args(Shape)
+SUGENO_SHAPES = ("constant", "linear")
+
+PARAMETER_COUNT: dict[str, int] = {
+    "trimf": 3, "trapmf": 4, "gaussmf": 2, "gauss2mf": 4, "gbellmf": 3, "sigmf": 2,
+    "dsigmf": 4, "psigmf": 4, "smf": 2, "zmf": 2, "pimf": 4, "constant": 1,
+}
+
+
+def trapmf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Trapezoid [a, b, c, d]; a == b or c == d make shoulders, and +-inf extends them."""
+    a, b, c, d = params
+    x = np.asarray(x, dtype=float)
+    # An infinite foot makes its flank flat at 1 (the limit of the slope), never NaN.
+    rising = (x - a) / (b - a) if b != a and np.isfinite(a) else np.ones_like(x)
+    falling = (d - x) / (d - c) if d != c and np.isfinite(d) else np.ones_like(x)
+    left = np.where(x >= b, 1.0, np.where(x < a, 0.0, rising))
+    right = np.where(x <= c, 1.0, np.where(x > d, 0.0, falling))
+    return np.minimum(left, right)
+
+
+def trimf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Triangle [a, b, c]: exactly MATLAB's trimf, which equals trapmf [a, b, b, c]."""
+    a, b, c = params
+    return trapmf(x, (a, b, b, c))
+
+
+def gaussmf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Gaussian [sigma, c]."""
+    sigma, c = params
+    x = np.asarray(x, dtype=float)
+    with np.errstate(over="ignore"):
+        return np.exp(-((x - c) ** 2) / (2.0 * sigma**2))
+
+
+def gauss2mf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Two-sided Gaussian [sigma1, c1, sigma2, c2]: left flank of the first, right of the second."""
+    sigma1, c1, sigma2, c2 = params
+    x = np.asarray(x, dtype=float)
+    left = np.where(x <= c1, np.exp(-((x - c1) ** 2) / (2.0 * sigma1**2)), 1.0)
+    right = np.where(x >= c2, np.exp(-((x - c2) ** 2) / (2.0 * sigma2**2)), 1.0)
+    return left * right
+
+
+def gbellmf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Generalised bell [a, b, c]: 1 / (1 + |(x - c) / a|^(2b))."""
+    a, b, c = params
+    x = np.asarray(x, dtype=float)
+    squared = ((x - c) / a) ** 2
+    with np.errstate(divide="ignore", over="ignore"):
+        y = 1.0 / (1.0 + squared**b)
+    if b == 0:
+        y = np.where(squared == 0, 0.5, y)
+    elif b < 0:
+        y = np.where(squared == 0, 0.0, y)
+    return y
+
+
+def sigmf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Sigmoid [a, c]: 1 / (1 + exp(-a (x - c)))."""
+    a, c = params
+    x = np.asarray(x, dtype=float)
+    with np.errstate(over="ignore"):
+        return 1.0 / (1.0 + np.exp(-a * (x - c)))
+
+
+def dsigmf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Difference of two sigmoids [a1, c1, a2, c2], absolute value as in MATLAB."""
+    a1, c1, a2, c2 = params
+    return np.abs(sigmf(x, (a1, c1)) - sigmf(x, (a2, c2)))
+
+
+def psigmf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Product of two sigmoids [a1, c1, a2, c2]."""
+    a1, c1, a2, c2 = params
+    return sigmf(x, (a1, c1)) * sigmf(x, (a2, c2))
+
+
+def smf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """S-shaped spline [a, b] rising from 0 at a to 1 at b; a step at (a+b)/2 when a >= b."""
+    a, b = params
+    x = np.asarray(x, dtype=float)
+    if a >= b:
+        return (x >= (a + b) / 2.0).astype(float)
+    middle = (a + b) / 2.0
+    with np.errstate(over="ignore"):  # far outside [a, b] the unused branch may overflow
+        y = np.where(x <= middle, 2.0 * ((x - a) / (b - a)) ** 2, 1.0 - 2.0 * ((x - b) / (b - a)) ** 2)
+    return np.where(x <= a, 0.0, np.where(x >= b, 1.0, y))
+
+
+def zmf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Z-shaped spline [a, b] falling from 1 at a to 0 at b; a step at (a+b)/2 when a >= b."""
+    a, b = params
+    x = np.asarray(x, dtype=float)
+    if a >= b:
+        return (x <= (a + b) / 2.0).astype(float)
+    middle = (a + b) / 2.0
+    with np.errstate(over="ignore"):
+        y = np.where(x <= middle, 1.0 - 2.0 * ((x - a) / (b - a)) ** 2, 2.0 * ((x - b) / (b - a)) ** 2)
+    return np.where(x <= a, 1.0, np.where(x >= b, 0.0, y))
+
+
+def pimf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Pi-shaped [a, b, c, d]: smf [a, b] times zmf [c, d]."""
+    a, b, c, d = params
+    return smf(x, (a, b)) * zmf(x, (c, d))
+
+
+MEMBERSHIP_FUNCTIONS: dict[str, Callable[[np.ndarray, Sequence[float]], np.ndarray]] = {
+    "trimf": trimf, "trapmf": trapmf, "gaussmf": gaussmf, "gauss2mf": gauss2mf,
+    "gbellmf": gbellmf, "sigmf": sigmf, "dsigmf": dsigmf, "psigmf": psigmf,
+    "smf": smf, "zmf": zmf, "pimf": pimf,
+}
+
+
+def membership(shape: str, x: np.ndarray, params: Sequence[float]) -> np.ndarray:
+    """Degree of membership of ``x`` in a set of the named MATLAB shape."""
+    try:
+        function = MEMBERSHIP_FUNCTIONS[shape]
+    except KeyError:
+        raise SystemDefinitionError(
+            f"expected a membership function in {', '.join(MEMBERSHIP_FUNCTIONS)}, but got {shape!r}"
+        ) from None
+    return function(x, params)
+
+
+def parameter_problems(shape: str, params: Sequence[float], n_inputs: int = 0) -> list[str]:
+    """Every reason the parameters do not define a valid set of this shape (empty when valid)."""
+    if shape not in SHAPES:
+        return [f"expected a shape in {', '.join(SHAPES)}, but got {shape!r}"]
+    expected = n_inputs + 1 if shape == "linear" else PARAMETER_COUNT[shape]
+    if len(params) != expected:
+        return [f"{shape} takes {expected} parameters, but got {len(params)}"]
+    values = np.asarray(params, dtype=float)
+    if np.isnan(values).any():
+        return [f"{shape} parameters must be numbers, but got NaN"]
+    problems = []
+    if shape in ("trimf", "trapmf") and any(later < earlier for earlier, later in zip(values, values[1:])):
+        problems.append(f"{shape} parameters must not decrease, but got {list(params)}")
+    if shape in ("gaussmf", "gauss2mf") and any(values[i] == 0 for i in ((0,) if shape == "gaussmf" else (0, 2))):
+        problems.append(f"{shape} needs a non-zero sigma, but got {list(params)}")
+    if shape == "gbellmf" and values[0] == 0:
+        problems.append(f"gbellmf needs a non-zero width a, but got {list(params)}")
+    finite_needed = shape not in ("trimf", "trapmf")
+    if finite_needed and not np.isfinite(values).all():
+        problems.append(f"{shape} parameters must be finite, but got {list(params)}")
+    return problems
