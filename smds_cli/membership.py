@@ -32,8 +32,9 @@ def trapmf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
     a, b, c, d = params
     x = np.asarray(x, dtype=float)
     # An infinite foot makes its flank flat at 1 (the limit of the slope), never NaN.
-    rising = (x - a) / (b - a) if b != a and np.isfinite(a) else np.ones_like(x)
-    falling = (d - x) / (d - c) if d != c and np.isfinite(d) else np.ones_like(x)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        rising = (x - a) / (b - a) if b != a and np.isfinite(a) else np.ones_like(x)
+        falling = (d - x) / (d - c) if d != c and np.isfinite(d) else np.ones_like(x)
     left = np.where(x >= b, 1.0, np.where(x < a, 0.0, rising))
     right = np.where(x <= c, 1.0, np.where(x > d, 0.0, falling))
     return np.minimum(left, right)

@@ -9,13 +9,15 @@ to the grip, until the grip or the weight reaches its limit.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
-from smds_cli.errors import InputDataError
+from smds_cli.errors import InputDataError, InputRangeWarning
+from smds_cli.inference import evaluate
 from smds_cli.margins import safety_margin_pct, slip_grip_force_gf, tangential_force_gf
 from smds_cli.system import FuzzySystem
 from smds_cli.tables import displayed, grid
@@ -100,10 +102,13 @@ def simulate_grasp(system: FuzzySystem, cofs: Sequence[float] = GRASP_COFS, sett
     running = np.ones(frictions.size, dtype=bool)
     records = [pd.DataFrame({"cof": frictions, "step": 0, "time_s": 0.0, "ft_gf": np.nan, "fn_gf": grip,
                              "sm_gf": np.nan, "sm_pct": np.nan})]
+    outside = 0
     for step in range(1, settings.max_steps + 1):
         index = np.flatnonzero(running)
         ft = tangential_force_gf(grip[index], frictions[index])
-        sm = system.evaluate(np.column_stack([ft, grip[index]]))[:, 0]
+        evaluation = evaluate(system, np.column_stack([ft, grip[index]]), warn=False, keep_firing=False)
+        sm = evaluation.outputs[:, 0]
+        outside += int(evaluation.out_of_range.any(axis=1).sum())
         records.append(pd.DataFrame({
             "cof": frictions[index], "step": step, "time_s": round(step * settings.step_s, 10), "ft_gf": ft,
             "fn_gf": grip[index], "sm_gf": sm, "sm_pct": safety_margin_pct(sm, ft, frictions[index]),
@@ -115,6 +120,9 @@ def simulate_grasp(system: FuzzySystem, cofs: Sequence[float] = GRASP_COFS, sett
         running[index[done]] = False
         if not running.any():
             break
+    if outside:
+        warnings.warn(f"closed loop: {outside} step(s) had Ft_s or Fn_s outside the SMDS's input ranges "
+                      "(a run's last step passes its limit); evaluated as they are", InputRangeWarning, stacklevel=2)
     series = pd.concat(records, ignore_index=True)
     order = {cof: k for k, cof in enumerate(frictions)}
     series = series.sort_values(["cof", "step"], key=lambda c: c.map(order) if c.name == "cof" else c, kind="stable")

@@ -32,7 +32,7 @@ def _cell(value: object) -> object:
 
 def to_csv(table: pd.DataFrame) -> str:
     """CSV with a header, no index, full precision, empty cells for missing values."""
-    return table.to_csv(index=False, lineterminator="\n", float_format=repr)
+    return table.to_csv(index=False, lineterminator="\n", float_format=lambda v: repr(float(v)))
 
 
 def to_records(table: pd.DataFrame) -> list[dict[str, object]]:

@@ -1,0 +1,92 @@
+"""The controller: Tables 7 and 8 (lifting derivation) and Table 6 (closed loop), cell by cell."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from smds_cli.errors import InputDataError
+from smds_cli.loading import dataset_path
+from smds_cli.margins import round_half_away
+from smds_cli.simulation import GRASP_COFS, GraspSettings, grasp_summary, simulate_grasp, simulate_lift
+
+
+@pytest.fixture(scope="module")
+def lift(paper_system):
+    return simulate_lift(paper_system)
+
+
+def _cells(lift, published, column):
+    merged = lift.merge(published, on=["weight_gf", "cof"], suffixes=("", "_paper"))
+    assert len(merged) == 20
+    rounded = round_half_away(merged[column].to_numpy())
+    return merged, rounded != merged[f"{column}_paper"].to_numpy()
+
+
+def test_table7_at_least_19_of_20_cells(lift, paper_lift_table):
+    merged, differ = _cells(lift, paper_lift_table, "sm_gf")
+    assert differ.sum() <= 1
+    # The one cell that differs: 900 gf / 0.75 evaluates to 125.91 and is printed 125.
+    different = merged[differ]
+    assert different[["weight_gf", "cof"]].values.tolist() == [[900, 0.75]]
+    assert different["sm_gf"].iloc[0] == pytest.approx(125.91, abs=0.005)
+
+
+def test_table8_at_least_19_of_20_cells(lift, paper_lift_table):
+    merged, differ = _cells(lift, paper_lift_table, "sm_pct")
+    assert differ.sum() <= 1
+    # 300 gf / 0.75: 17.28 evaluates; the paper printed 18 = eq. 7 on the rounded Sm of 35.
+    assert merged[differ][["weight_gf", "cof"]].values.tolist() == [[300, 0.75]]
+    assert round_half_away(2 * 0.75 * 35 / 300 * 100) == 18
+
+
+def test_table7_every_cell(lift):
+    # Table 7 as printed, CoF-major (0.75, 0.55, 0.28, 0.14, 0.07) by weight (300 ... 900).
+    printed = [35, 50, 96, 125, 43, 62, 108, 151, 68, 105, 161, 257, 103, 193, 257, 257, 180, 257, 257, 257]
+    got = round_half_away(lift["sm_gf"].to_numpy()).astype(int).tolist()
+    assert [g for g, p in zip(got, printed) if g != p] == [126]
+
+
+@pytest.fixture(scope="module")
+def loop(paper_system):
+    return simulate_grasp(paper_system, [0.21])
+
+
+def test_table6_margin_rows_exactly(loop):
+    table6 = pd.read_csv(dataset_path("paper", "table6_closed_loop.csv"), comment="#")
+    first = loop.iloc[: len(table6)]
+    assert first["time_s"].tolist() == pytest.approx(table6["time_s"].tolist())
+    # Table 6 rows Sm_s and Sm%, t = 0.2 ... 2 s: 21 21 21 21 21 22 22 23 23 24 / 106 51 34 25 20 17 15 13 12 11
+    assert round_half_away(first["sm_gf"].iloc[1:].to_numpy()).tolist() == table6["sm_gf"].iloc[1:].tolist()
+    assert round_half_away(first["sm_pct"].iloc[1:].to_numpy()).tolist() == table6["sm_pct"].iloc[1:].tolist()
+
+
+def test_table6_force_rows_within_2_gf(loop):
+    table6 = pd.read_csv(dataset_path("paper", "table6_closed_loop.csv"), comment="#")
+    first = loop.iloc[: len(table6)]
+    assert np.max(np.abs(first["fn_gf"].to_numpy() - table6["fn_gf"].to_numpy())) <= 2
+    assert np.max(np.abs(first["ft_gf"].iloc[1:].to_numpy() - table6["ft_gf"].iloc[1:].to_numpy())) <= 2
+
+
+def test_loop_follows_eq6_and_adds_the_margin(loop):
+    steps = loop.iloc[1:]
+    np.testing.assert_allclose(steps["ft_gf"], 2 * 0.21 * steps["fn_gf"])
+    np.testing.assert_allclose(steps["fn_gf"].to_numpy()[1:], (steps["fn_gf"] + steps["sm_gf"]).to_numpy()[:-1])
+
+
+def test_every_default_cof_ends_at_a_limit(paper_system):
+    series = simulate_grasp(paper_system)
+    summary = grasp_summary(series)
+    assert summary["cof"].tolist() == list(GRASP_COFS)
+    assert set(summary["stopped_by"]) <= {"grip limit", "weight limit"}
+    # Figure 13: "The lowest Sm% value was recorded as 3% at 0.07 CoF value."
+    assert round_half_away(summary.loc[summary["cof"] == 0.07, "min_sm_pct"].iloc[0]) == 3
+    assert summary["min_sm_pct"].idxmin() == 0
+
+
+def test_bad_values_are_errors(paper_system):
+    with pytest.raises(InputDataError, match="cofs: expected positive numbers, but got -0.5"):
+        simulate_lift(paper_system, [300], [-0.5])
+    with pytest.raises(InputDataError, match="cofs: expected positive numbers, but got 0"):
+        simulate_grasp(paper_system, [0.0])
+    with pytest.raises(InputDataError, match="step_s must be positive"):
+        GraspSettings(step_s=0)
