@@ -3,6 +3,7 @@ renders the result. This is the only module that imports typer or rich."""
 
 from __future__ import annotations
 
+import contextlib
 import enum
 import functools
 import sys
@@ -14,9 +15,11 @@ from typing import Annotated, Optional
 import pandas as pd
 import typer
 from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from smds_cli import __version__
+from smds_cli.analysis import AnalysisOptions, analyse_trial_set, analysis_layouts, write_analysis
 from smds_cli.comparison import comparison_layouts, compare
 from smds_cli.describe import rule_grid, rules_table, summary_lines, variables_table
 from smds_cli.errors import InputDataError, SmdsError
@@ -35,6 +38,7 @@ from smds_cli.simulation import (
     simulate_grasp,
     simulate_lift,
 )
+from smds_cli.synth import SynthSettings, synthesize
 from smds_cli.tables import displayed, render, to_csv, to_json
 
 app = typer.Typer(
@@ -72,6 +76,23 @@ class OutputFormat(str, enum.Enum):
     json = "json"
     markdown = "markdown"
     latex = "latex"
+
+
+class GripChoice(str, enum.Enum):
+    thumb = "thumb"
+    index = "index"
+    mean = "mean"
+    min = "min"
+
+
+class WeightSource(str, enum.Enum):
+    nominal = "nominal"
+    measured = "measured"
+
+
+class OlPolicy(str, enum.Enum):
+    any = "any"
+    exclude = "exclude"
 
 
 class SimulationMode(str, enum.Enum):
@@ -154,6 +175,19 @@ def emit(tidy: pd.DataFrame | dict, layouts: list[tuple[str, pd.DataFrame]], fmt
     else:
         write_text_atomic(out, text)
         consoles.err.print(f"wrote {out}")
+
+
+@contextlib.contextmanager
+def progress_bar(description: str):
+    """A rich progress bar on stderr; yields a callback(done, total) for the library."""
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  console=consoles.err, transient=True) as progress:
+        task = progress.add_task(description, total=None)
+
+        def update(done: int, total: int) -> None:
+            progress.update(task, completed=done, total=total)
+
+        yield update
 
 
 def version_callback(value: bool) -> None:
@@ -276,3 +310,58 @@ def fis_eval(
     """
     result = evaluate_table(load_fis(system_file), inputs)
     emit(result, [("Outputs", displayed(result, {c: 3 for c in result.columns}))], fmt, out)
+
+
+@app.command()
+@handle_errors
+def analyze(
+    trial_set: Annotated[Path, typer.Argument(metavar="TRIAL_SET", help="A folder with trials.csv and the logs it names.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for trials.csv, optimum.csv and subjects.csv.")] = Path("reports/analysis"),
+    baseline_s: Annotated[float, typer.Option(help="Seconds at the start of each log with the object at rest, fingers off.")] = 0.2,
+    grip: Annotated[GripChoice, typer.Option(help="Grip force F_nm at lift-off from the thumb, the index finger, their mean or the smaller.")] = GripChoice.mean,
+    weight_source: Annotated[WeightSource, typer.Option(help="F_tmax in eqs. 5 and 7: the nominal weight or the one the base cell measured.")] = WeightSource.nominal,
+    limit_gf: Annotated[float, typer.Option(help="Load cell limit: a grip reading at or above it before lift-off saturates the trial.")] = 3100.0,
+    resolution_gf: Annotated[float, typer.Option(help="Margins are rounded to this before the lowest-N average.")] = 1.0,
+    lowest: Annotated[int, typer.Option(help="How many lowest distinct margins the weighted average takes (Table 2).")] = 14,
+    ol_policy: Annotated[OlPolicy, typer.Option(help="any: a point with a saturated trial is OL; exclude: average the others.")] = OlPolicy.any,
+    strict: Annotated[bool, typer.Option("--strict", help="Exit with an error if any trial is rejected.")] = False,
+    fmt: FormatOption = OutputFormat.table,
+) -> None:
+    """Find each trial's lift-off, compute Sm (eq. 5) and Sm% (eq. 7), and each point's optimum (Tables 1-4).
+
+    Example: smds analyze datasets/demo --out reports/analysis
+    """
+    options = AnalysisOptions(baseline_s=baseline_s, grip=grip.value, weight_source=weight_source.value,
+                              limit_gf=limit_gf, resolution_gf=resolution_gf, lowest=lowest, ol_policy=ol_policy.value)
+    with progress_bar("reading logs") as update:
+        result = analyse_trial_set(trial_set, options, update)
+    for path in write_analysis(result, out):
+        consoles.err.print(f"wrote {path}", markup=False)
+    rejected = result.rejected
+    for row in rejected.head(20).itertuples(index=False):
+        consoles.err.print(f"rejected {row.trial_id}: {row.status}: {row.reason}", markup=False)
+    if len(rejected) > 20:
+        consoles.err.print(f"... and {len(rejected) - 20} more rejected trials (see {out / 'trials.csv'})", markup=False)
+    emit(result.optimum, analysis_layouts(result), fmt, None)
+    if strict and not rejected.empty:
+        raise InputDataError(f"{len(rejected)} trial(s) rejected and --strict given")
+
+
+@app.command()
+@handle_errors
+def synth(
+    out: Annotated[Path, typer.Argument(metavar="OUT", help="Folder to write the synthetic trial set into.")],
+    seed: Annotated[int, typer.Option(help="Random seed: the same seed gives the same files.")] = 1,
+    rate_hz: Annotated[float, typer.Option(help="Sampling rate of the logs.")] = 1000.0,
+    noise_gf: Annotated[float, typer.Option(help="Standard deviation of the sensor noise on every channel.")] = 0.5,
+    max_offset_gf: Annotated[float, typer.Option(help="Per-channel offsets are drawn from +- this.")] = 10.0,
+    limit_gf: Annotated[float, typer.Option(help="Grip cells saturate at this reading.")] = 3100.0,
+) -> None:
+    """Write a synthetic trial set (14 subjects x 5 repetitions x the paper's 20 points) with planted margins.
+
+    Example: smds synth /tmp/demo --rate-hz 1000 --seed 1
+    """
+    settings = SynthSettings(seed=seed, rate_hz=rate_hz, noise_gf=noise_gf, max_offset_gf=max_offset_gf, limit_gf=limit_gf)
+    with progress_bar("writing logs") as update:
+        folder = synthesize(out, settings, update)
+    consoles.err.print(f"wrote a synthetic trial set to {folder}", markup=False)

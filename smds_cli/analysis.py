@@ -1,0 +1,215 @@
+"""Human grip-lift trials to safety margins: per trial (eq. 5, eq. 7) and per point (Tables 1-4).
+
+Per trial: read the log, tare the grip cells over the baseline, find the lift-off, take the
+grip force F_nm there, and compute Sm = F_nm - F_tmax / (2 mu_s) and Sm%. A grip reading at
+the load cells' limit at or before lift-off leaves the margin unknown (``saturated``).
+Per point (weight x CoF): the lowest-14 weighted average of the margins; a point with any
+saturated trial is ``OL`` (over the limit), as in Tables 3 and 4.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import pandas as pd
+
+from smds_cli.errors import TrialSetError
+from smds_cli.files import atomic_path
+from smds_cli.human_table import HUMAN_COLUMNS
+from smds_cli.liftoff import baseline_mask, detect_liftoff, value_at_liftoff
+from smds_cli.margins import lowest_weighted_average, safety_margin_gf, safety_margin_pct
+from smds_cli.tables import display, grid
+from smds_cli.trials import TrialLog, TrialRejected, read_log, read_manifest
+
+GripChoice = Literal["thumb", "index", "mean", "min"]
+WeightSource = Literal["nominal", "measured"]
+OlPolicy = Literal["any", "exclude"]
+
+TRIAL_COLUMNS = ["trial_id", "subject", "weight_gf", "cof", "repetition", "status", "reason", "warnings",
+                 "liftoff_s", "weight_measured_gf", "fn_thumb_gf", "fn_index_gf", "fn_liftoff_gf", "sm_gf", "sm_pct"]
+OPTIMUM_COLUMNS = HUMAN_COLUMNS + ["n_saturated", "n_rejected", "note"]
+SUBJECT_COLUMNS = ["weight_gf", "cof", "subject", "n", "mean_sm_gf", "sd_sm_gf", "min_sm_gf", "max_sm_gf"]
+
+
+@dataclass(frozen=True)
+class AnalysisOptions:
+    """The analysis's choices; the defaults are the paper's."""
+
+    baseline_s: float = 0.2
+    hold_s: float = 0.2
+    grip: GripChoice = "mean"
+    weight_source: WeightSource = "nominal"
+    limit_gf: float = 3100.0
+    resolution_gf: float = 1.0
+    lowest: int = 14
+    ol_policy: OlPolicy = "any"
+    weight_tolerance: float = 0.05
+
+    def __post_init__(self) -> None:
+        for name in ("baseline_s", "hold_s", "limit_gf", "resolution_gf", "weight_tolerance"):
+            if not getattr(self, name) > 0:
+                raise TrialSetError(f"{name} must be positive, but got {getattr(self, name)}")
+        if self.lowest < 1:
+            raise TrialSetError(f"lowest must be at least 1, but got {self.lowest}")
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """Tables of an analysed trial set: ``trials`` (TRIAL_COLUMNS and the manifest's other
+    columns), ``optimum`` (OPTIMUM_COLUMNS, one row per point) and ``subjects`` (SUBJECT_COLUMNS)."""
+
+    trials: pd.DataFrame
+    optimum: pd.DataFrame
+    subjects: pd.DataFrame
+    options: AnalysisOptions = field(default_factory=AnalysisOptions)
+
+    @property
+    def rejected(self) -> pd.DataFrame:
+        """The trials that could not be analysed (neither ok nor saturated)."""
+        return self.trials[~self.trials["status"].isin(["ok", "saturated"])]
+
+
+def _quiet(values: np.ndarray) -> bool:
+    """Whether a baseline stretch is flat: its range is within twelve times its sample noise
+    (Gaussian noise alone spans about six) or 10 gf, whichever is larger."""
+    noise = 1.4826 * np.median(np.abs(np.diff(values))) / np.sqrt(2.0) if values.size > 2 else 0.0
+    return bool(np.ptp(values) <= max(12.0 * noise, 10.0))
+
+
+def analyse_log(log: TrialLog, weight_gf: float, cof: float, options: AnalysisOptions = AnalysisOptions()) -> dict:
+    """One trial's lift-off, grip force and margin (eq. 5, eq. 7); raises TrialRejected.
+
+    1. Tare each grip cell by its median over the baseline, which must be quiet.
+    2. Detect the lift-off on the base cell (see :mod:`smds_cli.liftoff`).
+    3. A grip reading at or above ``limit_gf`` up to lift-off makes the trial saturated.
+    4. F_nm from the fingers at lift-off (``grip``), then Sm and Sm% with the nominal or
+       measured weight.
+    """
+    baseline = baseline_mask(log.time_s, options.baseline_s)
+    for name, channel in (("grip_thumb", log.grip_thumb_gf), ("grip_index", log.grip_index_gf), ("base", log.base_gf)):
+        if baseline.sum() >= 3 and not _quiet(channel[baseline]):
+            raise TrialRejected("no_baseline", f"{name} is not at rest during the first {options.baseline_s:g} s "
+                                               "(the log must start with the object resting and the fingers off it)")
+    liftoff = detect_liftoff(log.time_s, log.base_gf, options.baseline_s, options.hold_s)
+    warnings = [f"{log.dropped_rows} unreadable row(s) dropped"] if log.dropped_rows else []
+    measured = liftoff.weight_measured_gf
+    if abs(measured - weight_gf) > options.weight_tolerance * weight_gf:
+        warnings.append(f"measured weight {measured:.1f} gf differs from the nominal {weight_gf:g} gf by more than "
+                        f"{options.weight_tolerance:.0%}")
+    thumb = value_at_liftoff(log.time_s, log.grip_thumb_gf - np.median(log.grip_thumb_gf[baseline]), liftoff)
+    index = value_at_liftoff(log.time_s, log.grip_index_gf - np.median(log.grip_index_gf[baseline]), liftoff)
+    result = {"liftoff_s": liftoff.time_s, "weight_measured_gf": measured, "fn_thumb_gf": thumb,
+              "fn_index_gf": index, "warnings": "; ".join(warnings)}
+    up_to_liftoff = log.time_s <= liftoff.time_s
+    for name, channel in (("thumb", log.grip_thumb_gf), ("index", log.grip_index_gf)):
+        over = np.flatnonzero(up_to_liftoff & (channel >= options.limit_gf))
+        if over.size:
+            reason = (f"the {name} cell read {channel[over[0]]:.0f} gf at {log.time_s[over[0]]:.3f} s, at or above "
+                      f"its limit of {options.limit_gf:g} gf before lift-off: the margin is unknown")
+            return {**result, "status": "saturated", "reason": reason, "fn_liftoff_gf": np.nan,
+                    "sm_gf": np.nan, "sm_pct": np.nan}
+    grip = {"thumb": thumb, "index": index, "mean": (thumb + index) / 2.0, "min": min(thumb, index)}[options.grip]
+    weight = weight_gf if options.weight_source == "nominal" else measured
+    margin = float(safety_margin_gf(grip, weight, cof))
+    return {**result, "status": "ok", "reason": "", "fn_liftoff_gf": grip, "sm_gf": margin,
+            "sm_pct": float(safety_margin_pct(margin, weight, cof))}
+
+
+def _trial_row(folder: Path, row: pd.Series, options: AnalysisOptions) -> dict:
+    try:
+        return analyse_log(read_log(folder / row["file"]), row["weight_gf"], row["cof"], options)
+    except TrialRejected as rejected:
+        return {"status": rejected.status, "reason": rejected.reason, "warnings": ""}
+
+
+def _point_row(weight: float, cof: float, trials: pd.DataFrame, options: AnalysisOptions) -> dict:
+    ok = trials[trials["status"] == "ok"]
+    saturated = int((trials["status"] == "saturated").sum())
+    rejected = len(trials) - len(ok) - saturated
+    row = {"weight_gf": weight, "cof": cof, "n_trials": len(trials), "n_saturated": saturated,
+           "n_rejected": rejected, "sm_gf": np.nan, "sm_pct": np.nan, "n_used": 0, "note": ""}
+    if saturated and options.ol_policy == "any":
+        return {**row, "status": "OL", "note": f"{saturated} trial(s) reached the load cells' limit"}
+    if ok.empty:
+        return {**row, "status": "insufficient", "note": "no trial gave a margin"}
+    optimum = lowest_weighted_average(ok["sm_gf"].to_numpy(), options.lowest, options.resolution_gf)
+    notes = []
+    if saturated:
+        notes.append(f"{saturated} saturated trial(s) excluded")
+    if optimum.short:
+        notes.append(f"only {optimum.values_gf.size} distinct margins (fewer than {options.lowest}): all averaged")
+    return {**row, "status": "ok", "n_used": len(ok), "sm_gf": optimum.average_gf,
+            "sm_pct": float(safety_margin_pct(optimum.average_gf, weight, cof)), "note": "; ".join(notes)}
+
+
+def point_optima(trials: pd.DataFrame, options: AnalysisOptions = AnalysisOptions()) -> pd.DataFrame:
+    """One row per measurement point, lightest first and most slippery last, as Tables 3-4."""
+    rows = [_point_row(weight, cof, group, options)
+            for (weight, cof), group in trials.groupby(["weight_gf", "cof"], sort=False)]
+    optimum = pd.DataFrame(rows, columns=OPTIMUM_COLUMNS)
+    return optimum.sort_values(["weight_gf", "cof"], ascending=[True, False], kind="stable").reset_index(drop=True)
+
+
+def subject_figures(trials: pd.DataFrame) -> pd.DataFrame:
+    """Mean, spread and range of each subject's margins at each point (ok trials only)."""
+    ok = trials[trials["status"] == "ok"]
+    grouped = ok.groupby(["weight_gf", "cof", "subject"], sort=True)["sm_gf"]
+    figures = grouped.agg(n="count", mean_sm_gf="mean", sd_sm_gf="std", min_sm_gf="min", max_sm_gf="max").reset_index()
+    return figures.sort_values(["weight_gf", "cof", "subject"], ascending=[True, False, True]).reset_index(drop=True)[SUBJECT_COLUMNS]
+
+
+def analyse_trial_set(folder: str | Path, options: AnalysisOptions = AnalysisOptions(),
+                      progress: Callable[[int, int], None] | None = None) -> Analysis:
+    """Analyse every trial of a trial set; rejected trials keep their row with status and reason."""
+    folder = Path(folder)
+    manifest = read_manifest(folder)
+    results = []
+    for done, (_, row) in enumerate(manifest.iterrows(), start=1):
+        results.append(_trial_row(folder, row, options))
+        if progress is not None:
+            progress(done, len(manifest))
+    computed = pd.DataFrame(results, index=manifest.index)
+    trials = manifest.copy()
+    for column in TRIAL_COLUMNS:
+        if column not in trials.columns:
+            trials[column] = computed[column] if column in computed.columns else np.nan
+    trials["reason"] = trials["reason"].fillna("")
+    trials["warnings"] = trials["warnings"].fillna("")
+    extra = [c for c in manifest.columns if c not in TRIAL_COLUMNS]
+    trials = trials[TRIAL_COLUMNS + extra]
+    if not (trials["status"].isin(["ok", "saturated"])).any():
+        raise TrialSetError(f"{folder}: no trial could be analysed (first reason: {trials['reason'].iloc[0]})")
+    return Analysis(trials, point_optima(trials, options), subject_figures(trials), options)
+
+
+def write_analysis(analysis: Analysis, out_dir: str | Path) -> list[Path]:
+    """Write trials.csv, optimum.csv and subjects.csv into ``out_dir``, each atomically."""
+    from smds_cli.tables import to_csv
+
+    out_dir = Path(out_dir)
+    written = []
+    for name, table in (("trials.csv", analysis.trials), ("optimum.csv", analysis.optimum),
+                        ("subjects.csv", analysis.subjects)):
+        with atomic_path(out_dir / name) as temporary:
+            temporary.write_text(to_csv(table), encoding="utf-8")
+        written.append(out_dir / name)
+    return written
+
+
+def analysis_layouts(analysis: Analysis) -> list[tuple[str, pd.DataFrame]]:
+    """Tables 3 and 4 as the paper lays them out, and the rejected trials by reason."""
+    layouts = [("Optimum safety margins Sm (gf) (Table 3)", grid(analysis.optimum, "sm_gf", status="status")),
+               ("Optimum safety margin rates Sm% (Table 4)", grid(analysis.optimum, "sm_pct", status="status"))]
+    rejected = analysis.rejected
+    if not rejected.empty:
+        summary = rejected.groupby("status", sort=True).agg(trials=("trial_id", "count"), first=("trial_id", "first"),
+                                                           reason=("reason", "first")).reset_index()
+        layouts.append(("Rejected trials", summary))
+    counts = analysis.trials["status"].value_counts()
+    totals = pd.DataFrame({"status": counts.index, "trials": [display(v) for v in counts.to_numpy()]})
+    layouts.append(("Trials by status", totals))
+    return layouts
