@@ -86,10 +86,12 @@ def detect_liftoff(time_s: np.ndarray, base_gf: np.ndarray, baseline_s: float = 
     start = int(above[-1]) if above.size else 0
     start = max(0, min(start, stop - MIN_FIT_SAMPLES))
     fit_t, fit_base = time_s[start:stop], base_gf[start:stop]
-    slope = np.polyfit(fit_t - fit_t.mean(), fit_base, 1)[0]
+    centre_t, centre_base = fit_t.mean(), fit_base.mean()
+    dt = fit_t - centre_t
+    slope = float(np.dot(dt, fit_base - centre_base) / np.dot(dt, dt))
     if not slope < 0:
         raise TrialRejected("no_liftoff", "the base does not fall steadily before reaching its in-air level")
-    at_air = fit_t.mean() + (air - fit_base.mean()) / slope
+    at_air = centre_t + (air - centre_base) / slope
     return Liftoff(float(at_air), start, stop, rest, air, noise)
 
 
