@@ -8,12 +8,19 @@ from smds_cli.fis_file import format_number
 from smds_cli.system import FuzzySystem, Variable
 
 
+def short_number(value: float) -> str:
+    """A parameter for people: at most one decimal, 'inf' for infinity."""
+    if value in (float("inf"), float("-inf")):
+        return "inf" if value > 0 else "-inf"
+    return f"{value:.1f}".rstrip("0").rstrip(".")
+
+
 def term_ranges(variable: Variable) -> list[str]:
     """Each term as the paper writes it: 'VL (very light): trapmf [0, 0, 100, 300]'."""
     lines = []
     for term in variable.terms:
         label = f" ({term.label})" if term.label else ""
-        params = ", ".join(format_number(p).replace("Inf", "inf") for p in term.params)
+        params = ", ".join(short_number(p) for p in term.params)
         lines.append(f"{term.name}{label}: {term.shape} [{params}]")
     return lines
 
