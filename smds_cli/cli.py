@@ -39,6 +39,8 @@ from smds_cli.simulation import (
     simulate_grasp,
     simulate_lift,
 )
+from smds_cli.figures import draw
+from smds_cli.reproduce import reproduce
 from smds_cli.synth import SynthSettings, synthesize
 from smds_cli.tables import displayed, render, to_csv, to_json
 
@@ -396,3 +398,55 @@ def build_fis_command(
     tidy = {"fit": design.fit, "cross_validation": design.cross_validation, "paper_fit": design.paper_fit,
             "rule_sources": design.rule_sources}
     emit(design.rule_sources if fmt is OutputFormat.csv else tidy, design_layouts(design), fmt, None)
+
+
+@app.command(name="reproduce")
+@handle_errors
+def reproduce_command(
+    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the tables, figures and report.")] = Path("reports/paper"),
+    trials: Annotated[Optional[Path], typer.Option(help="Trial set for Tables 3-4 (default: the shipped synthetic demo).")] = None,
+    svg: Annotated[bool, typer.Option("--svg", help="Write every figure as SVG too.")] = False,
+) -> None:
+    """Reproduce the whole paper from the shipped data: tables, figures, report.md and report.json.
+
+    Example: smds reproduce --out reports/paper
+    """
+    with progress_bar("reproducing (reading logs)") as update:
+        report = reproduce(out, trials, svg, update)
+    for entry in report.agreement:
+        consoles.err.print(f"{entry['table']}: {entry['equal']}/{entry['cells']} cells equal", markup=False)
+    consoles.err.print(f"wrote {len(report.files)} files into {out}; read {out / 'report.md'}", markup=False)
+
+
+class PlotKind(str, enum.Enum):
+    memberships = "memberships"
+    surface = "surface"
+    heatmap = "heatmap"
+    loop = "loop"
+    comparison = "comparison"
+    trial = "trial"
+    margins = "margins"
+
+
+@app.command()
+@handle_errors
+def plot(
+    kind: Annotated[PlotKind, typer.Argument(help="What to draw.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Image to write (.png or .svg).")],
+    fis: FisOption = "paper",
+    variable: Annotated[Optional[str], typer.Option(help="memberships: the variable (default: all, one file each).")] = None,
+    series: Annotated[Optional[Path], typer.Option(help="loop: a CSV from smds simulate --mode grasp (default: run it).")] = None,
+    quantity: Annotated[str, typer.Option(help="loop/comparison: sm_gf or sm_pct.")] = "sm_gf",
+    human: Annotated[Optional[Path], typer.Option(help="comparison: human optimum table (default: the paper's).")] = None,
+    trials: Annotated[Optional[Path], typer.Option(help="trial/margins: a trial set folder.")] = None,
+    trial_id: Annotated[Optional[str], typer.Option(help="trial: which trial (default: the first).")] = None,
+    weight_gf: Annotated[Optional[float], typer.Option(help="margins: the point's weight (default: Table 1's data).")] = None,
+    cof: Annotated[Optional[float], typer.Option(help="margins: the point's CoF.")] = None,
+) -> None:
+    """Draw one of the paper's figures from a fuzzy system, a simulation CSV or a trial set.
+
+    Example: smds plot surface --fis paper --out surface.png
+    """
+    for path in draw(kind.value, out, fis=fis, variable=variable, series=series, quantity=quantity, human=human,
+                     trials=trials, trial_id=trial_id, weight_gf=weight_gf, cof=cof):
+        consoles.err.print(f"wrote {path}", markup=False)

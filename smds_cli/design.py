@@ -291,12 +291,16 @@ def _tune_points(objective: _Objective, fn_points: np.ndarray, sm_points: np.nda
         return np.r_[np.cumsum(steps[:n_fn]), fn_end], sm_low + np.cumsum(steps[n_fn:])
 
     def error(theta):
-        fn_trial, sm_trial = unpack(theta)
-        if fn_trial[-2] >= fn_end or sm_trial[-1] >= objective.sm_range[1]:
+        with np.errstate(all="ignore"):
+            fn_trial, sm_trial = unpack(theta)
+        if not (np.isfinite(fn_trial).all() and np.isfinite(sm_trial).all()):
+            return 1e9
+        if fn_trial[-2] >= fn_end or sm_trial[-1] >= objective.sm_range[1] or np.any(np.diff(sm_trial) <= 0):
             return 1e9
         return objective.error(objective.strengths(fn_trial), objective.sets(sm_trial), table.ravel())
 
-    start = np.log(np.r_[np.diff(np.r_[0.0, fn_points[:-1]]), np.diff(np.r_[sm_low, sm_points])])
+    increments = np.r_[np.diff(np.r_[0.0, fn_points[:-1]]), np.diff(np.r_[sm_low, sm_points])]
+    start = np.log(np.maximum(increments, 1e-6))
     best_theta, best = start, error(start)
     for attempt in range(2):
         origin = best_theta if attempt == 0 else best_theta + rng.normal(0.0, 0.1, start.size)
