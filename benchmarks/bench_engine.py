@@ -56,19 +56,31 @@ def pyfuzzylite_engine(system: FuzzySystem):
     import fuzzylite as fl
 
     def variable(kind, v, **extra):
-        terms = [fl.Trapezoid(t.name, *t.params) if t.shape == "trapmf" else fl.Triangle(t.name, *t.params) for t in v.terms]
+        terms = [
+            fl.Trapezoid(t.name, *t.params) if t.shape == "trapmf" else fl.Triangle(t.name, *t.params) for t in v.terms
+        ]
         return kind(name=v.name, minimum=v.range[0], maximum=v.range[1], terms=terms, **extra)
 
     (ft, fn), (sm,) = system.inputs, system.outputs
     output = variable(fl.OutputVariable, sm, aggregation=fl.Maximum(), defuzzifier=fl.Centroid(system.points))
-    block = fl.RuleBlock(conjunction=fl.Minimum(), disjunction=fl.Maximum(), implication=fl.Minimum(),
-                         activation=fl.General())
-    engine = fl.Engine(name="smds", input_variables=[variable(fl.InputVariable, ft), variable(fl.InputVariable, fn)],
-                       output_variables=[output], rule_blocks=[block])
+    block = fl.RuleBlock(
+        conjunction=fl.Minimum(), disjunction=fl.Maximum(), implication=fl.Minimum(), activation=fl.General()
+    )
+    engine = fl.Engine(
+        name="smds",
+        input_variables=[variable(fl.InputVariable, ft), variable(fl.InputVariable, fn)],
+        output_variables=[output],
+        rule_blocks=[block],
+    )
     for r in system.rules:
-        block.rules.append(fl.Rule.create(
-            f"if {ft.name} is {ft.terms[r.antecedent[0] - 1].name} and {fn.name} is {fn.terms[r.antecedent[1] - 1].name}"
-            f" then {sm.name} is {sm.terms[r.consequent[0] - 1].name}", engine))
+        block.rules.append(
+            fl.Rule.create(
+                f"if {ft.name} is {ft.terms[r.antecedent[0] - 1].name}"
+                f" and {fn.name} is {fn.terms[r.antecedent[1] - 1].name}"
+                f" then {sm.name} is {sm.terms[r.consequent[0] - 1].name}",
+                engine,
+            )
+        )
     first, second = engine.input_variables
     result = engine.output_variables[0]
 
@@ -98,8 +110,13 @@ def skfuzzy_simulation(system: FuzzySystem):
 
     (ft, fn), (sm,) = system.inputs, system.outputs
     a, b, c = variable(control.Antecedent, ft), variable(control.Antecedent, fn), variable(control.Consequent, sm)
-    rules = [control.Rule(a[ft.terms[r.antecedent[0] - 1].name] & b[fn.terms[r.antecedent[1] - 1].name],
-                          c[sm.terms[r.consequent[0] - 1].name]) for r in system.rules]
+    rules = [
+        control.Rule(
+            a[ft.terms[r.antecedent[0] - 1].name] & b[fn.terms[r.antecedent[1] - 1].name],
+            c[sm.terms[r.consequent[0] - 1].name],
+        )
+        for r in system.rules
+    ]
 
     def evaluate(inputs: np.ndarray) -> np.ndarray:
         # A fresh simulation per batch: scikit-fuzzy evaluates arrays, but keeps the first shape.
@@ -124,9 +141,13 @@ def simpful_system(system: FuzzySystem):
             sets.append(simpful.TrapezoidFuzzySet(*points, term=t.name))
         model.add_linguistic_variable(v.name, simpful.LinguisticVariable(sets, universe_of_discourse=list(v.range)))
     (ft, fn), (sm,) = system.inputs, system.outputs
-    model.add_rules([f"IF ({ft.name} IS {ft.terms[r.antecedent[0] - 1].name}) AND ({fn.name} IS "
-                     f"{fn.terms[r.antecedent[1] - 1].name}) THEN ({sm.name} IS {sm.terms[r.consequent[0] - 1].name})"
-                     for r in system.rules])
+    model.add_rules(
+        [
+            f"IF ({ft.name} IS {ft.terms[r.antecedent[0] - 1].name}) AND ({fn.name} IS "
+            f"{fn.terms[r.antecedent[1] - 1].name}) THEN ({sm.name} IS {sm.terms[r.consequent[0] - 1].name})"
+            for r in system.rules
+        ]
+    )
 
     def evaluate(inputs: np.ndarray) -> np.ndarray:
         out = np.empty(len(inputs))
@@ -152,8 +173,12 @@ def main() -> None:
     rows = []
     smds_seconds = best_seconds(lambda: system.evaluate(inputs))
     rows.append(("smds (batch)", args.n, args.n / smds_seconds, 0.0))
-    peers = [("dense numpy", dense_numpy, args.n), ("pyfuzzylite", pyfuzzylite_engine, 5_000),
-             ("scikit-fuzzy", skfuzzy_simulation, 20_000), ("simpful", simpful_system, 500)]
+    peers = [
+        ("dense numpy", dense_numpy, args.n),
+        ("pyfuzzylite", pyfuzzylite_engine, 5_000),
+        ("scikit-fuzzy", skfuzzy_simulation, 20_000),
+        ("simpful", simpful_system, 500),
+    ]
     for name, build, n in peers:
         try:
             evaluate = build(system)
@@ -161,7 +186,7 @@ def main() -> None:
             print(f"{name}: not measured ({type(error).__name__}: {error})")
             continue
         batch = inputs[:n]
-        seconds = best_seconds(lambda: evaluate(batch), repeat=3 if n >= 100_000 else 1)
+        seconds = best_seconds(lambda evaluate=evaluate, batch=batch: evaluate(batch), repeat=3 if n >= 100_000 else 1)
         check = min(n, 1000)
         difference = float(np.max(np.abs(evaluate(batch[:check]) - reference[:check])))
         rows.append((name, n, n / seconds, difference))

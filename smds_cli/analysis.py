@@ -29,8 +29,23 @@ GripChoice = Literal["thumb", "index", "mean", "min"]
 WeightSource = Literal["nominal", "measured"]
 OlPolicy = Literal["any", "exclude"]
 
-TRIAL_COLUMNS = ["trial_id", "subject", "weight_gf", "cof", "repetition", "status", "reason", "warnings",
-                 "liftoff_s", "weight_measured_gf", "fn_thumb_gf", "fn_index_gf", "fn_liftoff_gf", "sm_gf", "sm_pct"]
+TRIAL_COLUMNS = [
+    "trial_id",
+    "subject",
+    "weight_gf",
+    "cof",
+    "repetition",
+    "status",
+    "reason",
+    "warnings",
+    "liftoff_s",
+    "weight_measured_gf",
+    "fn_thumb_gf",
+    "fn_index_gf",
+    "fn_liftoff_gf",
+    "sm_gf",
+    "sm_pct",
+]
 OPTIMUM_COLUMNS = HUMAN_COLUMNS + ["n_saturated", "n_rejected", "note"]
 SUBJECT_COLUMNS = ["weight_gf", "cof", "subject", "n", "mean_sm_gf", "sd_sm_gf", "min_sm_gf", "max_sm_gf"]
 
@@ -92,31 +107,55 @@ def analyse_log(log: TrialLog, weight_gf: float, cof: float, options: AnalysisOp
     baseline = baseline_mask(log.time_s, options.baseline_s)
     for name, channel in (("grip_thumb", log.grip_thumb_gf), ("grip_index", log.grip_index_gf), ("base", log.base_gf)):
         if baseline.sum() >= 3 and not _quiet(channel[baseline]):
-            raise TrialRejected("no_baseline", f"{name} is not at rest during the first {options.baseline_s:g} s "
-                                               "(the log must start with the object resting and the fingers off it)")
+            raise TrialRejected(
+                "no_baseline",
+                f"{name} is not at rest during the first {options.baseline_s:g} s "
+                "(the log must start with the object resting and the fingers off it)",
+            )
     liftoff = detect_liftoff(log.time_s, log.base_gf, options.baseline_s, options.hold_s)
     warnings = [f"{log.dropped_rows} unreadable row(s) dropped"] if log.dropped_rows else []
     measured = liftoff.weight_measured_gf
     if abs(measured - weight_gf) > options.weight_tolerance * weight_gf:
-        warnings.append(f"measured weight {measured:.1f} gf differs from the nominal {weight_gf:g} gf by more than "
-                        f"{options.weight_tolerance:.0%}")
+        warnings.append(
+            f"measured weight {measured:.1f} gf differs from the nominal {weight_gf:g} gf by more than "
+            f"{options.weight_tolerance:.0%}"
+        )
     thumb = value_at_liftoff(log.time_s, log.grip_thumb_gf - np.median(log.grip_thumb_gf[baseline]), liftoff)
     index = value_at_liftoff(log.time_s, log.grip_index_gf - np.median(log.grip_index_gf[baseline]), liftoff)
-    result = {"liftoff_s": liftoff.time_s, "weight_measured_gf": measured, "fn_thumb_gf": thumb,
-              "fn_index_gf": index, "warnings": "; ".join(warnings)}
+    result = {
+        "liftoff_s": liftoff.time_s,
+        "weight_measured_gf": measured,
+        "fn_thumb_gf": thumb,
+        "fn_index_gf": index,
+        "warnings": "; ".join(warnings),
+    }
     up_to_liftoff = log.time_s <= liftoff.time_s
     for name, channel in (("thumb", log.grip_thumb_gf), ("index", log.grip_index_gf)):
         over = np.flatnonzero(up_to_liftoff & (channel >= options.limit_gf))
         if over.size:
-            reason = (f"the {name} cell read {channel[over[0]]:.0f} gf at {log.time_s[over[0]]:.3f} s, at or above "
-                      f"its limit of {options.limit_gf:g} gf before lift-off: the margin is unknown")
-            return {**result, "status": "saturated", "reason": reason, "fn_liftoff_gf": np.nan,
-                    "sm_gf": np.nan, "sm_pct": np.nan}
+            reason = (
+                f"the {name} cell read {channel[over[0]]:.0f} gf at {log.time_s[over[0]]:.3f} s, at or above "
+                f"its limit of {options.limit_gf:g} gf before lift-off: the margin is unknown"
+            )
+            return {
+                **result,
+                "status": "saturated",
+                "reason": reason,
+                "fn_liftoff_gf": np.nan,
+                "sm_gf": np.nan,
+                "sm_pct": np.nan,
+            }
     grip = {"thumb": thumb, "index": index, "mean": (thumb + index) / 2.0, "min": min(thumb, index)}[options.grip]
     weight = weight_gf if options.weight_source == "nominal" else measured
     margin = float(safety_margin_gf(grip, weight, cof))
-    return {**result, "status": "ok", "reason": "", "fn_liftoff_gf": grip, "sm_gf": margin,
-            "sm_pct": float(safety_margin_pct(margin, weight, cof))}
+    return {
+        **result,
+        "status": "ok",
+        "reason": "",
+        "fn_liftoff_gf": grip,
+        "sm_gf": margin,
+        "sm_pct": float(safety_margin_pct(margin, weight, cof)),
+    }
 
 
 def _trial_row(folder: Path, row: pd.Series, options: AnalysisOptions) -> dict:
@@ -130,8 +169,17 @@ def _point_row(weight: float, cof: float, trials: pd.DataFrame, options: Analysi
     ok = trials[trials["status"] == "ok"]
     saturated = int((trials["status"] == "saturated").sum())
     rejected = len(trials) - len(ok) - saturated
-    row = {"weight_gf": weight, "cof": cof, "n_trials": len(trials), "n_saturated": saturated,
-           "n_rejected": rejected, "sm_gf": np.nan, "sm_pct": np.nan, "n_used": 0, "note": ""}
+    row = {
+        "weight_gf": weight,
+        "cof": cof,
+        "n_trials": len(trials),
+        "n_saturated": saturated,
+        "n_rejected": rejected,
+        "sm_gf": np.nan,
+        "sm_pct": np.nan,
+        "n_used": 0,
+        "note": "",
+    }
     if saturated and options.ol_policy == "any":
         return {**row, "status": "OL", "note": f"{saturated} trial(s) reached the load cells' limit"}
     if ok.empty:
@@ -142,14 +190,22 @@ def _point_row(weight: float, cof: float, trials: pd.DataFrame, options: Analysi
         notes.append(f"{saturated} saturated trial(s) excluded")
     if optimum.short:
         notes.append(f"only {optimum.values_gf.size} distinct margins (fewer than {options.lowest}): all averaged")
-    return {**row, "status": "ok", "n_used": len(ok), "sm_gf": optimum.average_gf,
-            "sm_pct": float(safety_margin_pct(optimum.average_gf, weight, cof)), "note": "; ".join(notes)}
+    return {
+        **row,
+        "status": "ok",
+        "n_used": len(ok),
+        "sm_gf": optimum.average_gf,
+        "sm_pct": float(safety_margin_pct(optimum.average_gf, weight, cof)),
+        "note": "; ".join(notes),
+    }
 
 
 def point_optima(trials: pd.DataFrame, options: AnalysisOptions = AnalysisOptions()) -> pd.DataFrame:
     """One row per measurement point, lightest first and most slippery last, as Tables 3-4."""
-    rows = [_point_row(weight, cof, group, options)
-            for (weight, cof), group in trials.groupby(["weight_gf", "cof"], sort=False)]
+    rows = [
+        _point_row(weight, cof, group, options)
+        for (weight, cof), group in trials.groupby(["weight_gf", "cof"], sort=False)
+    ]
     optimum = pd.DataFrame(rows, columns=OPTIMUM_COLUMNS)
     return optimum.sort_values(["weight_gf", "cof"], ascending=[True, False], kind="stable").reset_index(drop=True)
 
@@ -159,11 +215,14 @@ def subject_figures(trials: pd.DataFrame) -> pd.DataFrame:
     ok = trials[trials["status"] == "ok"]
     grouped = ok.groupby(["weight_gf", "cof", "subject"], sort=True)["sm_gf"]
     figures = grouped.agg(n="count", mean_sm_gf="mean", sd_sm_gf="std", min_sm_gf="min", max_sm_gf="max").reset_index()
-    return figures.sort_values(["weight_gf", "cof", "subject"], ascending=[True, False, True]).reset_index(drop=True)[SUBJECT_COLUMNS]
+    return figures.sort_values(["weight_gf", "cof", "subject"], ascending=[True, False, True]).reset_index(drop=True)[
+        SUBJECT_COLUMNS
+    ]
 
 
-def analyse_trial_set(folder: str | Path, options: AnalysisOptions = AnalysisOptions(),
-                      progress: Callable[[int, int], None] | None = None) -> Analysis:
+def analyse_trial_set(
+    folder: str | Path, options: AnalysisOptions = AnalysisOptions(), progress: Callable[[int, int], None] | None = None
+) -> Analysis:
     """Analyse every trial of a trial set; rejected trials keep their row with status and reason."""
     folder = Path(folder)
     manifest = read_manifest(folder)
@@ -192,8 +251,11 @@ def write_analysis(analysis: Analysis, out_dir: str | Path) -> list[Path]:
 
     out_dir = Path(out_dir)
     written = []
-    for name, table in (("trials.csv", analysis.trials), ("optimum.csv", analysis.optimum),
-                        ("subjects.csv", analysis.subjects)):
+    for name, table in (
+        ("trials.csv", analysis.trials),
+        ("optimum.csv", analysis.optimum),
+        ("subjects.csv", analysis.subjects),
+    ):
         with atomic_path(out_dir / name) as temporary:
             temporary.write_text(to_csv(table), encoding="utf-8")
         written.append(out_dir / name)
@@ -202,12 +264,17 @@ def write_analysis(analysis: Analysis, out_dir: str | Path) -> list[Path]:
 
 def analysis_layouts(analysis: Analysis) -> list[tuple[str, pd.DataFrame]]:
     """Tables 3 and 4 as the paper lays them out, and the rejected trials by reason."""
-    layouts = [("Optimum safety margins Sm (gf) (Table 3)", grid(analysis.optimum, "sm_gf", status="status")),
-               ("Optimum safety margin rates Sm% (Table 4)", grid(analysis.optimum, "sm_pct", status="status"))]
+    layouts = [
+        ("Optimum safety margins Sm (gf) (Table 3)", grid(analysis.optimum, "sm_gf", status="status")),
+        ("Optimum safety margin rates Sm% (Table 4)", grid(analysis.optimum, "sm_pct", status="status")),
+    ]
     rejected = analysis.rejected
     if not rejected.empty:
-        summary = rejected.groupby("status", sort=True).agg(trials=("trial_id", "count"), first=("trial_id", "first"),
-                                                           reason=("reason", "first")).reset_index()
+        summary = (
+            rejected.groupby("status", sort=True)
+            .agg(trials=("trial_id", "count"), first=("trial_id", "first"), reason=("reason", "first"))
+            .reset_index()
+        )
         layouts.append(("Rejected trials", summary))
     counts = analysis.trials["status"].value_counts()
     totals = pd.DataFrame({"status": counts.index, "trials": [display(v) for v in counts.to_numpy()]})

@@ -13,8 +13,16 @@ from smds_cli.simulation import lift_margins
 from smds_cli.system import FuzzySystem
 from smds_cli.tables import display, displayed
 
-POINT_COLUMNS = ["weight_gf", "cof", "human_sm_gf", "smds_sm_gf", "human_sm_pct", "smds_sm_pct",
-                 "error_gf", "error_pct_points"]
+POINT_COLUMNS = [
+    "weight_gf",
+    "cof",
+    "human_sm_gf",
+    "smds_sm_gf",
+    "human_sm_pct",
+    "smds_sm_pct",
+    "error_gf",
+    "error_pct_points",
+]
 
 
 @dataclass(frozen=True)
@@ -60,11 +68,16 @@ def compare(system: FuzzySystem, human: pd.DataFrame) -> Comparison:
     if points.empty:
         raise InputDataError("human table: no point has a margin (all are OL or insufficient)")
     predicted = lift_margins(system, points["weight_gf"].to_numpy(float), points["cof"].to_numpy(float))
-    result = pd.DataFrame({
-        "weight_gf": points["weight_gf"], "cof": points["cof"],
-        "human_sm_gf": points["sm_gf"], "smds_sm_gf": predicted["sm_gf"].to_numpy(),
-        "human_sm_pct": points["sm_pct"], "smds_sm_pct": predicted["sm_pct"].to_numpy(),
-    })
+    result = pd.DataFrame(
+        {
+            "weight_gf": points["weight_gf"],
+            "cof": points["cof"],
+            "human_sm_gf": points["sm_gf"],
+            "smds_sm_gf": predicted["sm_gf"].to_numpy(),
+            "human_sm_pct": points["sm_pct"],
+            "smds_sm_pct": predicted["sm_pct"].to_numpy(),
+        }
+    )
     result["error_gf"] = result["smds_sm_gf"] - result["human_sm_gf"]
     result["error_pct_points"] = result["smds_sm_pct"] - result["human_sm_pct"]
     left_out = human[human["status"] != "ok"][["weight_gf", "cof", "status"]].reset_index(drop=True)
@@ -76,16 +89,24 @@ def table9_layout(comparison: Comparison) -> pd.DataFrame:
     """Table 9: rows Human and SMDS for Sm and Sm%, one column per point (weight / CoF)."""
     points = comparison.points
     columns = [f"{display(w)} gf / {display(c, 2)}" for w, c in zip(points["weight_gf"], points["cof"])]
-    rows = [("Sm (gf)", "Human", "human_sm_gf"), ("Sm (gf)", "SMDS", "smds_sm_gf"),
-            ("Sm (%)", "Human", "human_sm_pct"), ("Sm (%)", "SMDS", "smds_sm_pct")]
+    rows = [
+        ("Sm (gf)", "Human", "human_sm_gf"),
+        ("Sm (gf)", "SMDS", "smds_sm_gf"),
+        ("Sm (%)", "Human", "human_sm_pct"),
+        ("Sm (%)", "SMDS", "smds_sm_pct"),
+    ]
     data = [{"quantity": q, "source": s, **dict(zip(columns, (display(v) for v in points[c])))} for q, s, c in rows]
     return pd.DataFrame(data)
 
 
 def figures_table(figures: dict[str, float]) -> pd.DataFrame:
     """The error figures as a two-column table, two decimals."""
-    return pd.DataFrame({"figure": list(figures), "value": [display(v, 2) if isinstance(v, float) else str(v)
-                                                            for v in figures.values()]})
+    return pd.DataFrame(
+        {
+            "figure": list(figures),
+            "value": [display(v, 2) if isinstance(v, float) else str(v) for v in figures.values()],
+        }
+    )
 
 
 def points_layout(comparison: Comparison) -> pd.DataFrame:
@@ -96,8 +117,10 @@ def points_layout(comparison: Comparison) -> pd.DataFrame:
 def comparison_layouts(comparison: Comparison, wide: bool = True) -> list[tuple[str, pd.DataFrame]]:
     """Table 9 (the paper's wide layout, or one row per point), error figures, points left out."""
     table9 = table9_layout(comparison) if wide else points_layout(comparison)
-    layouts = [("Human against SMDS (Table 9)", table9),
-               ("Error figures (SMDS - human)", figures_table(comparison.figures))]
+    layouts = [
+        ("Human against SMDS (Table 9)", table9),
+        ("Error figures (SMDS - human)", figures_table(comparison.figures)),
+    ]
     if not comparison.left_out.empty:
         layouts.append(("Points left out (no human margin)", displayed(comparison.left_out, {"cof": 2})))
     return layouts

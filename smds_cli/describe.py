@@ -31,12 +31,18 @@ def variables_table(system: FuzzySystem) -> pd.DataFrame:
     for role, variables in (("input", system.inputs), ("output", system.outputs)):
         for variable in variables:
             for term in variable.terms:
-                rows.append({
-                    "variable": variable.name, "role": role, "unit": variable.unit,
-                    "range": f"[{format_number(variable.range[0])}, {format_number(variable.range[1])}]",
-                    "term": term.name, "label": term.label, "shape": term.shape,
-                    "params": "[" + ", ".join(format_number(p).replace("Inf", "inf") for p in term.params) + "]",
-                })
+                rows.append(
+                    {
+                        "variable": variable.name,
+                        "role": role,
+                        "unit": variable.unit,
+                        "range": f"[{format_number(variable.range[0])}, {format_number(variable.range[1])}]",
+                        "term": term.name,
+                        "label": term.label,
+                        "shape": term.shape,
+                        "params": "[" + ", ".join(format_number(p).replace("Inf", "inf") for p in term.params) + "]",
+                    }
+                )
     return pd.DataFrame(rows, columns=["variable", "role", "unit", "range", "term", "label", "shape", "params"])
 
 
@@ -66,16 +72,19 @@ def rule_grid(system: FuzzySystem) -> pd.DataFrame | None:
 
 def rules_table(system: FuzzySystem) -> pd.DataFrame:
     """Every rule in words, numbered from 1 as MATLAB numbers them."""
-    return pd.DataFrame({"rule": range(1, len(system.rules) + 1),
-                         "text": [system.rule_text(rule) for rule in system.rules]})
+    return pd.DataFrame(
+        {"rule": range(1, len(system.rules) + 1), "text": [system.rule_text(rule) for rule in system.rules]}
+    )
 
 
 def summary_lines(system: FuzzySystem) -> list[str]:
     """A few lines on the system's type and methods."""
-    lines = [f"{system.name}: {system.type}, {len(system.inputs)} inputs, {len(system.outputs)} outputs, "
-             f"{len(system.rules)} rules",
-             f"AND {system.and_method}, OR {system.or_method}, implication {system.implication}, "
-             f"aggregation {system.aggregation}, defuzzification {system.defuzzification}, {system.points} points"]
+    lines = [
+        f"{system.name}: {system.type}, {len(system.inputs)} inputs, {len(system.outputs)} outputs, "
+        f"{len(system.rules)} rules",
+        f"AND {system.and_method}, OR {system.or_method}, implication {system.implication}, "
+        f"aggregation {system.aggregation}, defuzzification {system.defuzzification}, {system.points} points",
+    ]
     if system.description:
         lines.append(system.description)
     return lines

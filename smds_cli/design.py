@@ -36,10 +36,28 @@ from smds_cli.system import FuzzySystem, Rule, Term, Variable
 
 PAPER_NAMES = {
     "Ft_s": {5: [("VL", "very light"), ("L", "light"), ("MW", "medium-weight"), ("H", "heavy"), ("VH", "very heavy")]},
-    "Fn_s": {7: [("VL", "very low"), ("L", "low"), ("ML", "medium low"), ("M", "medium"), ("MH", "medium high"),
-                 ("H", "high"), ("VH", "very high")]},
-    "Sm_s": {7: [("VVL", "very very little"), ("VL", "very little"), ("L", "a little"), ("N", "normal"),
-                 ("M", "more"), ("MM", "much more"), ("TMM", "too much more")]},
+    "Fn_s": {
+        7: [
+            ("VL", "very low"),
+            ("L", "low"),
+            ("ML", "medium low"),
+            ("M", "medium"),
+            ("MH", "medium high"),
+            ("H", "high"),
+            ("VH", "very high"),
+        ]
+    },
+    "Sm_s": {
+        7: [
+            ("VVL", "very very little"),
+            ("VL", "very little"),
+            ("L", "a little"),
+            ("N", "normal"),
+            ("M", "more"),
+            ("MM", "much more"),
+            ("TMM", "too much more"),
+        ]
+    },
 }
 HEADROOM = 0.2  # the output range reaches this share of the margins' spread past either end
 
@@ -145,11 +163,14 @@ def _training_points(human: pd.DataFrame, settings: DesignSettings) -> pd.DataFr
         raise DesignError("human table: no point has a margin (all are OL, insufficient or missing)")
     needed = max(settings.fn_sets - 1, settings.sm_sets)
     if len(points) < needed:
-        raise DesignError(f"human table: {len(points)} point(s) with a margin, but {needed} sets need at least "
-                          f"{needed} points (fewer points than sets)")
+        raise DesignError(
+            f"human table: {len(points)} point(s) with a margin, but {needed} sets need at least "
+            f"{needed} points (fewer points than sets)"
+        )
     if np.unique(points["sm_gf"]).size < settings.sm_sets:
-        raise DesignError(f"human table: only {np.unique(points['sm_gf']).size} distinct margins for "
-                          f"{settings.sm_sets} output sets")
+        raise DesignError(
+            f"human table: only {np.unique(points['sm_gf']).size} distinct margins for {settings.sm_sets} output sets"
+        )
     if np.unique(points["weight_gf"]).size < 2:
         raise DesignError("human table: at least two tested weights are needed")
     points = points.sort_values(["weight_gf", "cof"], ascending=[True, False], kind="stable").reset_index(drop=True)
@@ -162,8 +183,9 @@ def membership_design(points: pd.DataFrame, settings: DesignSettings) -> tuple[V
     ft = partition("Ft_s", ft_points, (0.0, float(ft_points[-1])))
     slip = np.minimum(points["fn_gf"].to_numpy(), settings.grip_limit_gf)
     fn_inner = optimal_clusters(slip, settings.fn_sets - 1)
-    fn_points = _strictly_increasing(np.r_[np.minimum(fn_inner, settings.grip_limit_gf * 0.999),
-                                           settings.grip_limit_gf], 0.0)
+    fn_points = _strictly_increasing(
+        np.r_[np.minimum(fn_inner, settings.grip_limit_gf * 0.999), settings.grip_limit_gf], 0.0
+    )
     fn = partition("Fn_s", fn_points, (0.0, settings.grip_limit_gf))
     margins = points["sm_gf"].to_numpy()
     headroom = HEADROOM * float(np.ptp(margins))
@@ -279,8 +301,14 @@ def _characteristic(variable: Variable) -> np.ndarray:
     return np.array([variable.terms[0].params[2]] + [t.params[1] for t in variable.terms[1:]])
 
 
-def _tune_points(objective: _Objective, fn_points: np.ndarray, sm_points: np.ndarray, table: np.ndarray,
-                 settings: DesignSettings, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+def _tune_points(
+    objective: _Objective,
+    fn_points: np.ndarray,
+    sm_points: np.ndarray,
+    table: np.ndarray,
+    settings: DesignSettings,
+    rng: np.random.Generator,
+) -> tuple[np.ndarray, np.ndarray]:
     """Move the Fn_s points (the grip limit kept) and the Sm_s points, order kept, to lower the
     error with the rules fixed: scipy's Powell search on log-increments."""
     fn_end, sm_low = fn_points[-1], objective.sm_range[0]
@@ -304,8 +332,9 @@ def _tune_points(objective: _Objective, fn_points: np.ndarray, sm_points: np.nda
     best_theta, best = start, error(start)
     for attempt in range(2):
         origin = best_theta if attempt == 0 else best_theta + rng.normal(0.0, 0.1, start.size)
-        result = minimize(error, origin, method="Powell",
-                          options={"maxfev": settings.max_evaluations, "xtol": 1e-3, "ftol": 1e-7})
+        result = minimize(
+            error, origin, method="Powell", options={"maxfev": settings.max_evaluations, "xtol": 1e-3, "ftol": 1e-7}
+        )
         if result.fun < best - 1e-9:
             best_theta, best = result.x, float(result.fun)
     return unpack(best_theta)
@@ -337,8 +366,9 @@ def design_from_points(points: pd.DataFrame, settings: DesignSettings) -> tuple[
 
 def assemble(ft: Variable, fn: Variable, sm: Variable, table: np.ndarray, name: str = "smds-designed") -> FuzzySystem:
     """A min-max Mamdani system with centroid (the paper's methods) from sets and a rule table."""
-    rules = tuple(Rule((i + 1, j + 1), (int(table[i, j]) + 1,)) for i in range(table.shape[0])
-                  for j in range(table.shape[1]))
+    rules = tuple(
+        Rule((i + 1, j + 1), (int(table[i, j]) + 1,)) for i in range(table.shape[0]) for j in range(table.shape[1])
+    )
     description = "Designed by smds build-fis from human optimum margins (Ruspini partitions, Wang-Mendel rules)."
     return FuzzySystem(name, "mamdani", (ft, fn), (sm,), rules, description=description)
 
@@ -352,7 +382,9 @@ def fit_figures(system: FuzzySystem, points: pd.DataFrame) -> dict[str, float]:
     """Error figures of a system against the human points (SMDS - human)."""
     predicted = _predict(system, points)
     human_pct = safety_margin_pct(points["sm_gf"], points["weight_gf"], points["cof"])
-    return error_figures(points["sm_gf"], predicted, human_pct, safety_margin_pct(predicted, points["weight_gf"], points["cof"]))
+    return error_figures(
+        points["sm_gf"], predicted, human_pct, safety_margin_pct(predicted, points["weight_gf"], points["cof"])
+    )
 
 
 def cross_validate(points: pd.DataFrame, settings: DesignSettings) -> dict[str, float]:
@@ -364,11 +396,17 @@ def cross_validate(points: pd.DataFrame, settings: DesignSettings) -> dict[str, 
         predicted.append(float(_predict(system, points.iloc[[left_out]])[0]))
     predicted = np.array(predicted)
     human_pct = safety_margin_pct(points["sm_gf"], points["weight_gf"], points["cof"])
-    return error_figures(points["sm_gf"], predicted, human_pct, safety_margin_pct(predicted, points["weight_gf"], points["cof"]))
+    return error_figures(
+        points["sm_gf"], predicted, human_pct, safety_margin_pct(predicted, points["weight_gf"], points["cof"])
+    )
 
 
-def build_fis(human: pd.DataFrame, settings: DesignSettings = DesignSettings(),
-              reference: FuzzySystem | None = None, cross_validation: bool = True) -> Design:
+def build_fis(
+    human: pd.DataFrame,
+    settings: DesignSettings = DesignSettings(),
+    reference: FuzzySystem | None = None,
+    cross_validation: bool = True,
+) -> Design:
     """Design an SMDS from a human optimum table and report how it fits, in-sample and (unless
     ``cross_validation`` is off) by leave-one-point-out, beside ``reference`` on the same points."""
     points = _training_points(human, settings)
@@ -390,16 +428,30 @@ def design_layouts(design: Design) -> list[tuple[str, pd.DataFrame]]:
     layouts = []
     for variable in design.system.inputs + design.system.outputs:
         low, high = (display(v, 1) for v in variable.range)
-        layouts.append((f"{variable.name} sets, range [{low}, {high}] {variable.unit}",
-                        pd.DataFrame({"set": term_ranges(variable)})))
+        layouts.append(
+            (
+                f"{variable.name} sets, range [{low}, {high}] {variable.unit}",
+                pd.DataFrame({"set": term_ranges(variable)}),
+            )
+        )
     layouts.append(("Rule table (Table 5 layout)", rule_grid(design.system)))
     layouts.append(("Where each rule came from", design.rule_sources))
-    names = ["mean_abs_error_gf", "max_abs_error_gf", "rmse_gf", "mean_abs_error_pct_points", "smds_sm_pct_min",
-             "smds_sm_pct_max"]
+    names = [
+        "mean_abs_error_gf",
+        "max_abs_error_gf",
+        "rmse_gf",
+        "mean_abs_error_pct_points",
+        "smds_sm_pct_min",
+        "smds_sm_pct_max",
+    ]
     columns = {"built, in-sample": design.fit, "built, leave-one-point-out": design.cross_validation}
     if design.paper_fit is not None:
         columns["paper's SMDS"] = design.paper_fit
-    figures = pd.DataFrame({"figure": names, **{label: [display(f[n], 2) if n in f else "—" for n in names]
-                                                for label, f in columns.items()}})
+    figures = pd.DataFrame(
+        {
+            "figure": names,
+            **{label: [display(f[n], 2) if n in f else "—" for n in names] for label, f in columns.items()},
+        }
+    )
     layouts.append(("Fit against the human points (SMDS - human)", figures))
     return layouts

@@ -35,7 +35,9 @@ def _series(path: Path | None, fis: str) -> pd.DataFrame:
     table = pd.read_csv(path)
     missing = [c for c in GRASP_COLUMNS if c not in table.columns]
     if missing:
-        raise InputDataError(f"{path}: missing column(s) {', '.join(missing)} (expected smds simulate --mode grasp output)")
+        raise InputDataError(
+            f"{path}: missing column(s) {', '.join(missing)} (expected smds simulate --mode grasp output)"
+        )
     return table
 
 
@@ -53,9 +55,19 @@ def _margins(trials: Path | None, weight_gf: float | None, cof: float | None) ->
     return point["sm_gf"].to_numpy(), f"{weight_gf:g} gf, mu_s {cof:g}"
 
 
-def draw(kind: str, out: Path, fis: str = "paper", variable: str | None = None, series: Path | None = None,
-         quantity: str = "sm_gf", human: Path | None = None, trials: Path | None = None, trial_id: str | None = None,
-         weight_gf: float | None = None, cof: float | None = None) -> list[Path]:
+def draw(
+    kind: str,
+    out: Path,
+    fis: str = "paper",
+    variable: str | None = None,
+    series: Path | None = None,
+    quantity: str = "sm_gf",
+    human: Path | None = None,
+    trials: Path | None = None,
+    trial_id: str | None = None,
+    weight_gf: float | None = None,
+    cof: float | None = None,
+) -> list[Path]:
     """Draw ``kind`` and write it to ``out``; memberships of every variable go to one file each."""
     out = Path(out)
     if quantity not in ("sm_gf", "sm_pct"):
@@ -67,7 +79,9 @@ def draw(kind: str, out: Path, fis: str = "paper", variable: str | None = None, 
             raise InputDataError(f"no variable {variable!r} in {system.name}")
         if len(variables) == 1:
             return [save(plotting.plot_memberships(variables[0]), out)]
-        return [save(plotting.plot_memberships(v), out.with_name(f"{out.stem}_{v.name}{out.suffix}")) for v in variables]
+        return [
+            save(plotting.plot_memberships(v), out.with_name(f"{out.stem}_{v.name}{out.suffix}")) for v in variables
+        ]
     if kind in ("surface", "heatmap"):
         return [save(plotting.plot_control_surface(load_fis(fis), style=kind), out)]
     if kind == "loop":
@@ -83,6 +97,10 @@ def draw(kind: str, out: Path, fis: str = "paper", variable: str | None = None, 
             raise InputDataError(f"{folder}: no trial {trial_id!r}")
         row = rows.iloc[0]
         log = read_log(folder / row["file"])
-        return [save(plotting.plot_trial(log, detect_liftoff(log.time_s, log.base_gf), title=f"Trial {row['trial_id']}"), out)]
+        return [
+            save(
+                plotting.plot_trial(log, detect_liftoff(log.time_s, log.base_gf), title=f"Trial {row['trial_id']}"), out
+            )
+        ]
     margins, title = _margins(trials, weight_gf, cof)
     return [save(plotting.plot_margin_distribution(margins, title=title), out)]

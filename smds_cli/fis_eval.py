@@ -23,13 +23,17 @@ def read_inputs(system: FuzzySystem, path: str | os.PathLike) -> pd.DataFrame:
     names = [v.name for v in system.inputs]
     missing = [n for n in names if n not in table.columns]
     if missing:
-        raise InputDataError(f"{path}: missing input column(s) {', '.join(missing)} (the system's inputs are {', '.join(names)})")
+        raise InputDataError(
+            f"{path}: missing input column(s) {', '.join(missing)} (the system's inputs are {', '.join(names)})"
+        )
     inputs = table[names]
     numeric = inputs.apply(pd.to_numeric, errors="coerce")
     bad = numeric.isna().to_numpy()
     if bad.any():
         row, column = np.argwhere(bad)[0]
-        raise InputDataError(f"{path}: row {row + 2}, column {names[column]}: expected a number, but got {inputs.iat[row, column]!r}")
+        raise InputDataError(
+            f"{path}: row {row + 2}, column {names[column]}: expected a number, but got {inputs.iat[row, column]!r}"
+        )
     return numeric.astype(float)
 
 

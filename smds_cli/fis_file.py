@@ -19,8 +19,13 @@ from smds_cli.files import write_text_atomic
 from smds_cli.system import FuzzySystem, Rule, Term, Variable
 
 _SYSTEM_KEYS = {
-    "Name": "name", "Type": "type", "AndMethod": "and_method", "OrMethod": "or_method",
-    "ImpMethod": "implication", "AggMethod": "aggregation", "DefuzzMethod": "defuzzification",
+    "Name": "name",
+    "Type": "type",
+    "AndMethod": "and_method",
+    "OrMethod": "or_method",
+    "ImpMethod": "implication",
+    "AggMethod": "aggregation",
+    "DefuzzMethod": "defuzzification",
 }
 _IGNORED_SYSTEM_KEYS = {"Version", "NumInputs", "NumOutputs", "NumRules", "DisableStructuredFIS"}
 _MF_LINE = re.compile(r"^MF(\d+)\s*=\s*'([^']*)'\s*:\s*'([^']*)'\s*,\s*\[([^\]]*)\]$")
@@ -47,8 +52,12 @@ def _numbers(text: str, where: str) -> tuple[float, ...]:
 
 
 def _variable_text(section: str, variable: Variable) -> list[str]:
-    lines = [f"[{section}]", f"Name='{variable.name}'", f"Range=[{' '.join(map(format_number, variable.range))}]",
-             f"NumMFs={len(variable.terms)}"]
+    lines = [
+        f"[{section}]",
+        f"Name='{variable.name}'",
+        f"Range=[{' '.join(map(format_number, variable.range))}]",
+        f"NumMFs={len(variable.terms)}",
+    ]
     for k, term in enumerate(variable.terms, start=1):
         lines.append(f"MF{k}='{term.name}':'{term.shape}',[{' '.join(map(format_number, term.params))}]")
     return lines + [""]
@@ -56,11 +65,21 @@ def _variable_text(section: str, variable: Variable) -> list[str]:
 
 def dumps(system: FuzzySystem) -> str:
     """The system as .fis text, laid out as MATLAB's writefis does."""
-    lines = ["[System]", f"Name='{system.name}'", f"Type='{system.type}'", "Version=2.0",
-             f"NumInputs={len(system.inputs)}", f"NumOutputs={len(system.outputs)}",
-             f"NumRules={len(system.rules)}", f"AndMethod='{system.and_method}'",
-             f"OrMethod='{system.or_method}'", f"ImpMethod='{system.implication}'",
-             f"AggMethod='{system.aggregation}'", f"DefuzzMethod='{system.defuzzification}'", ""]
+    lines = [
+        "[System]",
+        f"Name='{system.name}'",
+        f"Type='{system.type}'",
+        "Version=2.0",
+        f"NumInputs={len(system.inputs)}",
+        f"NumOutputs={len(system.outputs)}",
+        f"NumRules={len(system.rules)}",
+        f"AndMethod='{system.and_method}'",
+        f"OrMethod='{system.or_method}'",
+        f"ImpMethod='{system.implication}'",
+        f"AggMethod='{system.aggregation}'",
+        f"DefuzzMethod='{system.defuzzification}'",
+        "",
+    ]
     for i, variable in enumerate(system.inputs, start=1):
         lines += _variable_text(f"Input{i}", variable)
     for o, variable in enumerate(system.outputs, start=1):
@@ -101,7 +120,9 @@ def _sections(text: str, source: str) -> list[_Section]:
         if line.startswith("[") and line.endswith("]"):
             sections.append(_Section(line[1:-1].strip(), number))
         elif not sections:
-            raise FisFormatError(f"{source}: line {number}: expected a section header such as [System], but got {line!r}")
+            raise FisFormatError(
+                f"{source}: line {number}: expected a section header such as [System], but got {line!r}"
+            )
         elif sections[-1].name == "Rules":
             sections[-1].rules.append((number, line))
         elif "=" in line:
@@ -169,8 +190,12 @@ def _rule(line: int, text: str, n_inputs: int, n_outputs: int, source: str) -> R
         raise FisFormatError(f"{where}: expected connective 1 (AND) or 2 (OR), but got {connective}")
     if any(not float(x).is_integer() for x in antecedent + consequent):
         raise FisFormatError(f"{where}: term indices must be whole numbers, but got {text!r}")
-    return Rule(tuple(int(x) for x in antecedent), tuple(int(x) for x in consequent), weight[0],
-                "and" if connective == 1 else "or")
+    return Rule(
+        tuple(int(x) for x in antecedent),
+        tuple(int(x) for x in consequent),
+        weight[0],
+        "and" if connective == 1 else "or",
+    )
 
 
 def loads(text: str, source: str = "<fis>") -> FuzzySystem:
@@ -193,7 +218,7 @@ def loads(text: str, source: str = "<fis>") -> FuzzySystem:
             raise FisFormatError(f"{source}: line {section.line}: unsupported section [{section.name}]")
 
     def numbered(prefix: str) -> list[Variable]:
-        found = sorted((int(s.name[len(prefix):]), s) for s in sections if re.fullmatch(rf"{prefix}\d+", s.name))
+        found = sorted((int(s.name[len(prefix) :]), s) for s in sections if re.fullmatch(rf"{prefix}\d+", s.name))
         if [k for k, _ in found] != list(range(1, len(found) + 1)):
             raise FisFormatError(f"{source}: [{prefix}N] sections must be numbered 1, 2, ... without gaps")
         return [_variable(s, source) for _, s in found]
@@ -202,8 +227,9 @@ def loads(text: str, source: str = "<fis>") -> FuzzySystem:
     rule_lines = by_name["Rules"].rules if "Rules" in by_name else []
     rules = [_rule(line, text, len(inputs), len(outputs), source) for line, text in rule_lines]
     try:
-        return FuzzySystem(inputs=tuple(inputs), outputs=tuple(outputs), rules=tuple(rules),
-                           **{"name": "fis", **settings})
+        return FuzzySystem(
+            inputs=tuple(inputs), outputs=tuple(outputs), rules=tuple(rules), **{"name": "fis", **settings}
+        )
     except SmdsError as error:
         raise FisFormatError(f"{source}: {error}") from None
 

@@ -21,8 +21,15 @@ STATUSES = ("ok", "OL", "insufficient")
 
 def _read_csv(path: Path) -> pd.DataFrame:
     try:
-        return pd.read_csv(path, comment="#", skipinitialspace=True, encoding="utf-8-sig",
-                           dtype={"status": str}, keep_default_na=False, na_values=[""])
+        return pd.read_csv(
+            path,
+            comment="#",
+            skipinitialspace=True,
+            encoding="utf-8-sig",
+            dtype={"status": str},
+            keep_default_na=False,
+            na_values=[""],
+        )
     except FileNotFoundError:
         raise InputDataError(f"{path}: no such file") from None
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as error:
@@ -40,15 +47,21 @@ def validate_human_table(table: pd.DataFrame, source: str = "human table") -> pd
         bad = numeric.isna() & table[column].notna()
         if bad.any():
             row = int(np.flatnonzero(bad)[0])
-            raise InputDataError(f"{source}: row {row + 2}, column {column}: expected a number, but got {table[column].iloc[row]!r}")
+            raise InputDataError(
+                f"{source}: row {row + 2}, column {column}: expected a number, but got {table[column].iloc[row]!r}"
+            )
         table[column] = numeric.astype(float)
     for row, record in enumerate(table.itertuples(index=False), start=2):
         if not (record.weight_gf > 0):
-            raise InputDataError(f"{source}: row {row}, column weight_gf: expected a positive number, but got {record.weight_gf}")
+            raise InputDataError(
+                f"{source}: row {row}, column weight_gf: expected a positive number, but got {record.weight_gf}"
+            )
         if not (record.cof > 0):
             raise InputDataError(f"{source}: row {row}, column cof: expected a positive number, but got {record.cof}")
         if record.status not in STATUSES:
-            raise InputDataError(f"{source}: row {row}, column status: expected one of {', '.join(STATUSES)}, but got {record.status!r}")
+            raise InputDataError(
+                f"{source}: row {row}, column status: expected one of {', '.join(STATUSES)}, but got {record.status!r}"
+            )
         if record.status == "ok" and np.isnan(record.sm_gf):
             raise InputDataError(f"{source}: row {row}, column sm_gf: an 'ok' point needs a margin")
     duplicated = table.duplicated(["weight_gf", "cof"], keep="first")

@@ -52,11 +52,11 @@ class Evaluation:
 class OutputPlan:
     """One output's implied sets: which rules feed each and its shape on the sample points."""
 
-    sample_x: np.ndarray        # (points,)
+    sample_x: np.ndarray  # (points,)
     group_rules: tuple[np.ndarray, ...]  # rule indices feeding each implied set
-    group_table: np.ndarray     # (groups, points) membership of each set's term
-    group_span: np.ndarray      # (groups, 2) first and past-last sample point where table > 0
-    sugeno_terms: np.ndarray    # (rules, inputs + 1) linear coefficients, Sugeno only
+    group_table: np.ndarray  # (groups, points) membership of each set's term
+    group_span: np.ndarray  # (groups, 2) first and past-last sample point where table > 0
+    sugeno_terms: np.ndarray  # (rules, inputs + 1) linear coefficients, Sugeno only
     midpoint: float
 
     @property
@@ -68,16 +68,16 @@ class OutputPlan:
 class CompiledSystem:
     """A fuzzy system as arrays: input term parameters, rule gather indices, output plans."""
 
-    trapezoid_params: tuple[np.ndarray, ...]   # per input: (6, trapezoid terms) a b c d rise fall
-    trapezoid_rows: tuple[np.ndarray, ...]     # per input: rows of those terms in the term matrix
+    trapezoid_params: tuple[np.ndarray, ...]  # per input: (6, trapezoid terms) a b c d rise fall
+    trapezoid_rows: tuple[np.ndarray, ...]  # per input: rows of those terms in the term matrix
     other_terms: tuple[tuple[int, int, str, tuple[float, ...]], ...]  # (input, row, shape, params)
     n_terms: int
     term_offsets: tuple[int, ...]  # first row of each input's terms, and the total
     antecedent_rows: np.ndarray  # (rules, inputs) rows of the literal matrix
-    and_rules: np.ndarray        # (rules,) bool
-    weights: np.ndarray          # (rules,)
-    weighted: bool               # any weight below 1
-    input_ranges: np.ndarray     # (inputs, 2)
+    and_rules: np.ndarray  # (rules,) bool
+    weights: np.ndarray  # (rules,)
+    weighted: bool  # any weight below 1
+    input_ranges: np.ndarray  # (inputs, 2)
     plans: tuple[OutputPlan, ...]
 
     @cached_property
@@ -98,7 +98,11 @@ def _trapezoid_rows(variable_terms, offset):
     rows, params = [], []
     for index, term in enumerate(variable_terms):
         if term.shape in _TRAPEZOIDS:
-            a, b, c, d = term.params if term.shape == "trapmf" else (term.params[0], term.params[1], term.params[1], term.params[2])
+            a, b, c, d = (
+                term.params
+                if term.shape == "trapmf"
+                else (term.params[0], term.params[1], term.params[1], term.params[2])
+            )
             if a == -np.inf:
                 b = -np.inf
             if d == np.inf:
@@ -154,7 +158,9 @@ def compile_system(system: FuzzySystem) -> CompiledSystem:
         trapezoid_rows.append(rows)
         trapezoid_params.append(params)
         other_terms += [
-            (i, int(offsets[i] + k), t.shape, t.params) for k, t in enumerate(variable.terms) if t.shape not in _TRAPEZOIDS
+            (i, int(offsets[i] + k), t.shape, t.params)
+            for k, t in enumerate(variable.terms)
+            if t.shape not in _TRAPEZOIDS
         ]
     # Literal matrix rows: degrees, then complements (NOT), then a row of ones and one of zeros
     # (don't care is 1 under AND and 0 under OR, as in MATLAB).
@@ -206,7 +212,9 @@ def _literal_matrix(compiled: CompiledSystem, inputs_t: np.ndarray) -> np.ndarra
     return literals
 
 
-def _fire(system: FuzzySystem, compiled: CompiledSystem, literals: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+def _fire(
+    system: FuzzySystem, compiled: CompiledSystem, literals: np.ndarray, out: np.ndarray | None = None
+) -> np.ndarray:
     """(rules, n) firing strengths, rule weights applied; written into ``out`` when given."""
     rows = compiled.antecedent_rows
     strengths = np.empty((rows.shape[0], literals.shape[1])) if out is None else out
@@ -338,8 +346,9 @@ def _mamdani_output(system: FuzzySystem, plan: OutputPlan, firing: np.ndarray) -
         aggregated = np.zeros((cases.size, high - low))
         for g in members:
             start, stop = plan.group_span[g]
-            _aggregate_into(system, aggregated[:, start - low : stop - low], strengths[g, cases],
-                            plan.group_table[g, start:stop])
+            _aggregate_into(
+                system, aggregated[:, start - low : stop - low], strengths[g, cases], plan.group_table[g, start:stop]
+            )
         result[cases] = defuzzify(system.defuzzification, plan.sample_x[low:high], aggregated)
     return result
 

@@ -68,18 +68,26 @@ def system_to_dict(system: FuzzySystem) -> dict[str, Any]:
 
     rules = []
     for rule in system.rules:
-        rules.append({
-            "if": {v.name: _literal_out(v, i) for v, i in zip(system.inputs, rule.antecedent) if i != 0},
-            "then": {v.name: _literal_out(v, i) for v, i in zip(system.outputs, rule.consequent) if i != 0},
-            "connective": rule.connective,
-            "weight": _number_out(rule.weight),
-        })
+        rules.append(
+            {
+                "if": {v.name: _literal_out(v, i) for v, i in zip(system.inputs, rule.antecedent) if i != 0},
+                "then": {v.name: _literal_out(v, i) for v, i in zip(system.outputs, rule.consequent) if i != 0},
+                "connective": rule.connective,
+                "weight": _number_out(rule.weight),
+            }
+        )
     return {
-        "format": FORMAT, "version": VERSION, "name": system.name, "type": system.type,
+        "format": FORMAT,
+        "version": VERSION,
+        "name": system.name,
+        "type": system.type,
         "description": system.description,
-        "and_method": system.and_method, "or_method": system.or_method,
-        "implication": system.implication, "aggregation": system.aggregation,
-        "defuzzification": system.defuzzification, "points": system.points,
+        "and_method": system.and_method,
+        "or_method": system.or_method,
+        "implication": system.implication,
+        "aggregation": system.aggregation,
+        "defuzzification": system.defuzzification,
+        "points": system.points,
         "inputs": [variable(v) for v in system.inputs],
         "outputs": [variable(v) for v in system.outputs],
         "rules": rules,
@@ -109,7 +117,9 @@ def _variable_in(data: dict, where: str) -> Variable:
     for k, term in enumerate(_get(data, "terms", where, list)):
         at = f"{where}.terms[{k}]"
         params = tuple(_number_in(p, f"{at}.params[{j}]") for j, p in enumerate(_get(term, "params", at, list)))
-        terms.append(Term(_get(term, "name", at, str), _get(term, "shape", at, str), params, _get(term, "label", at, str, "")))
+        terms.append(
+            Term(_get(term, "name", at, str), _get(term, "shape", at, str), params, _get(term, "label", at, str, ""))
+        )
     low, high = (_number_in(x, f"{where}.range") for x in low_high)
     return Variable(name, (low, high), tuple(terms), _get(data, "unit", where, str, ""))
 
@@ -140,7 +150,7 @@ def _literal_in(variables: list[Variable], side: dict, where: str) -> tuple[int,
 def system_from_dict(data: Any, source: str = "<json>") -> FuzzySystem:
     """Build a system from a parsed JSON document; errors name ``source`` and the key path."""
     if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise FisFormatError(f"{source}: expected a JSON object with \"format\": \"{FORMAT}\"")
+        raise FisFormatError(f'{source}: expected a JSON object with "format": "{FORMAT}"')
     version = data.get("version")
     if version != VERSION:
         raise FisFormatError(f"{source}: expected version {VERSION}, but got {version!r}")
@@ -149,16 +159,21 @@ def system_from_dict(data: Any, source: str = "<json>") -> FuzzySystem:
     rules = []
     for r, rule in enumerate(_get(data, "rules", source, list)):
         where = f"{source}: rules[{r}]"
-        rules.append(Rule(
-            _literal_in(inputs, _get(rule, "if", where, dict), f"{where}.if"),
-            _literal_in(outputs, _get(rule, "then", where, dict), f"{where}.then"),
-            _number_in(_get(rule, "weight", where, (int, float), 1.0), f"{where}.weight"),
-            _get(rule, "connective", where, str, "and"),
-        ))
+        rules.append(
+            Rule(
+                _literal_in(inputs, _get(rule, "if", where, dict), f"{where}.if"),
+                _literal_in(outputs, _get(rule, "then", where, dict), f"{where}.then"),
+                _number_in(_get(rule, "weight", where, (int, float), 1.0), f"{where}.weight"),
+                _get(rule, "connective", where, str, "and"),
+            )
+        )
     try:
         return FuzzySystem(
-            name=_get(data, "name", source, str), type=_get(data, "type", source, str),
-            inputs=tuple(inputs), outputs=tuple(outputs), rules=tuple(rules),
+            name=_get(data, "name", source, str),
+            type=_get(data, "type", source, str),
+            inputs=tuple(inputs),
+            outputs=tuple(outputs),
+            rules=tuple(rules),
             and_method=_get(data, "and_method", source, str, "min"),
             or_method=_get(data, "or_method", source, str, "max"),
             implication=_get(data, "implication", source, str, "min"),

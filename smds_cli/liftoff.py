@@ -68,15 +68,20 @@ def detect_liftoff(time_s: np.ndarray, base_gf: np.ndarray, baseline_s: float = 
     duration = time_s[-1] - time_s[0]
     baseline = baseline_mask(time_s, baseline_s)
     if duration < baseline_s + hold_s or baseline.sum() < MIN_BASELINE_SAMPLES:
-        raise TrialRejected("no_baseline", f"the log lasts {duration:.3g} s: too short for a {baseline_s:g} s baseline "
-                                           f"and a {hold_s:g} s hold")
+        raise TrialRejected(
+            "no_baseline",
+            f"the log lasts {duration:.3g} s: too short for a {baseline_s:g} s baseline and a {hold_s:g} s hold",
+        )
     rest = float(np.median(base_gf[baseline]))
     noise = max(float(1.4826 * np.median(np.abs(base_gf[baseline] - rest))), 0.01)
     air = float(np.median(base_gf[time_s >= time_s[-1] - hold_s]))
     drop = rest - air
     if drop <= max(10.0 * noise, 5.0):
-        raise TrialRejected("no_liftoff", f"the base never reaches an in-air level: it reads {rest:.1f} gf at rest "
-                                          f"and {air:.1f} gf over the last {hold_s:g} s")
+        raise TrialRejected(
+            "no_liftoff",
+            f"the base never reaches an in-air level: it reads {rest:.1f} gf at rest "
+            f"and {air:.1f} gf over the last {hold_s:g} s",
+        )
     after_baseline = np.flatnonzero(~baseline)
     reached = after_baseline[base_gf[after_baseline] <= air + (1.0 - FALL_TO) * drop]
     if reached.size == 0:

@@ -15,15 +15,36 @@ import numpy as np
 from smds_cli.errors import SystemDefinitionError
 
 Shape = Literal[
-    "trimf", "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf", "psigmf",
-    "smf", "zmf", "pimf", "constant", "linear",
+    "trimf",
+    "trapmf",
+    "gaussmf",
+    "gauss2mf",
+    "gbellmf",
+    "sigmf",
+    "dsigmf",
+    "psigmf",
+    "smf",
+    "zmf",
+    "pimf",
+    "constant",
+    "linear",
 ]
 SHAPES: tuple[str, ...] = get_args(Shape)
 SUGENO_SHAPES = ("constant", "linear")
 
 PARAMETER_COUNT: dict[str, int] = {
-    "trimf": 3, "trapmf": 4, "gaussmf": 2, "gauss2mf": 4, "gbellmf": 3, "sigmf": 2,
-    "dsigmf": 4, "psigmf": 4, "smf": 2, "zmf": 2, "pimf": 4, "constant": 1,
+    "trimf": 3,
+    "trapmf": 4,
+    "gaussmf": 2,
+    "gauss2mf": 4,
+    "gbellmf": 3,
+    "sigmf": 2,
+    "dsigmf": 4,
+    "psigmf": 4,
+    "smf": 2,
+    "zmf": 2,
+    "pimf": 4,
+    "constant": 1,
 }
 
 
@@ -128,9 +149,17 @@ def pimf(x: np.ndarray, params: Sequence[float]) -> np.ndarray:
 
 
 MEMBERSHIP_FUNCTIONS: dict[str, Callable[[np.ndarray, Sequence[float]], np.ndarray]] = {
-    "trimf": trimf, "trapmf": trapmf, "gaussmf": gaussmf, "gauss2mf": gauss2mf,
-    "gbellmf": gbellmf, "sigmf": sigmf, "dsigmf": dsigmf, "psigmf": psigmf,
-    "smf": smf, "zmf": zmf, "pimf": pimf,
+    "trimf": trimf,
+    "trapmf": trapmf,
+    "gaussmf": gaussmf,
+    "gauss2mf": gauss2mf,
+    "gbellmf": gbellmf,
+    "sigmf": sigmf,
+    "dsigmf": dsigmf,
+    "psigmf": psigmf,
+    "smf": smf,
+    "zmf": zmf,
+    "pimf": pimf,
 }
 
 

@@ -29,8 +29,9 @@ def plot_memberships(variable: Variable, ax=None, points: int = 601):
         mu = term.membership(x)
         (line,) = ax.plot(x, mu, linewidth=1.8)
         core = x[mu >= mu.max() - 1e-12] if mu.max() > 0 else x[:1]
-        ax.annotate(term.name, ((core[0] + core[-1]) / 2.0, 1.02), ha="center", va="bottom", fontsize=9,
-                    color=line.get_color())
+        ax.annotate(
+            term.name, ((core[0] + core[-1]) / 2.0, 1.02), ha="center", va="bottom", fontsize=9, color=line.get_color()
+        )
     unit = f" ({variable.unit})" if variable.unit else ""
     ax.set_xlabel(f"{variable.name}{unit}")
     ax.set_ylabel("Degree of membership")
@@ -109,7 +110,9 @@ def plot_trial(log: TrialLog, liftoff: Liftoff | None = None, ax=None, title: st
     ax.plot(log.time_s, log.grip_index_gf, label="grip, index", linewidth=1.2)
     ax.plot(log.time_s, log.base_gf, label="base (weight on the base)", linewidth=1.2)
     if liftoff is not None:
-        ax.axvline(liftoff.time_s, color="black", linestyle="--", linewidth=1.0, label=f"lift-off {liftoff.time_s:.3f} s")
+        ax.axvline(
+            liftoff.time_s, color="black", linestyle="--", linewidth=1.0, label=f"lift-off {liftoff.time_s:.3f} s"
+        )
     ax.set_xlabel("Time (s)")
     ax.set_ylabel("Force (gf)")
     ax.set_title(title or "Grip-lift trial")
@@ -127,8 +130,9 @@ def plot_margin_distribution(margins_gf: np.ndarray, lowest: int = 14, ax=None, 
     values, counts = np.unique(rounded, return_counts=True)
     kept = np.isin(values, optimum.values_gf)
     for value, count, used in zip(values, counts, kept):
-        ax.scatter(np.full(count, value), np.arange(1, count + 1), s=22,
-                   color="tab:orange" if used else "tab:blue", zorder=3)
+        ax.scatter(
+            np.full(count, value), np.arange(1, count + 1), s=22, color="tab:orange" if used else "tab:blue", zorder=3
+        )
     ax.scatter([], [], color="tab:orange", label=f"the {lowest} lowest distinct values")
     ax.scatter([], [], color="tab:blue", label="other margins")
     ax.axvline(optimum.average_gf, color="black", linestyle="--", label=f"weighted average {optimum.average_gf:.2f} gf")

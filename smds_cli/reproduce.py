@@ -26,14 +26,38 @@ from smds_cli.trials import read_log
 
 # Why a computed cell may differ from the printed one: (table, weight_gf, cof) -> explanation.
 KNOWN = {
-    ("Table 4", 300.0, 0.14): "Table 4 does not follow from Table 3 by eq. 7 here: 2 x 0.14 x 111 / 300 = 10.4 %, printed 11.",
-    ("Table 4", 500.0, 0.14): "Table 4 does not follow from Table 3 by eq. 7 here: 2 x 0.14 x 190 / 500 = 10.6 %, printed 10.",
-    ("Table 4", 300.0, 0.07): "Table 4 does not follow from Table 3 by eq. 7 here: 2 x 0.07 x 174 / 300 = 8.1 %, printed 9.",
-    ("Table 4", 300.0, 0.75): "eq. 7 on the margin 33 gf gives 16.5 %, which rounds to 17; the paper's unrounded margin was "
-                              "evidently a little below 33 (printed 16).",
+    (
+        "Table 4",
+        300.0,
+        0.14,
+    ): "Table 4 does not follow from Table 3 by eq. 7 here: 2 x 0.14 x 111 / 300 = 10.4 %, printed 11.",
+    (
+        "Table 4",
+        500.0,
+        0.14,
+    ): "Table 4 does not follow from Table 3 by eq. 7 here: 2 x 0.14 x 190 / 500 = 10.6 %, printed 10.",
+    (
+        "Table 4",
+        300.0,
+        0.07,
+    ): "Table 4 does not follow from Table 3 by eq. 7 here: 2 x 0.07 x 174 / 300 = 8.1 %, printed 9.",
+    (
+        "Table 4",
+        300.0,
+        0.75,
+    ): "eq. 7 on the margin 33 gf gives 16.5 %, which rounds to 17; the paper's unrounded margin was "
+    "evidently a little below 33 (printed 16).",
     ("Table 7", 900.0, 0.75): "MATLAB-exact evaluation gives 125.91 gf; the paper prints 125.",
-    ("Table 8", 300.0, 0.75): "the paper computed Sm% from the rounded Sm: 2 x 0.75 x 35 / 300 = 17.5 -> 18; unrounded 17.28 -> 17.",
-    ("Table 9", 900.0, 0.75): "Table 9's SMDS rows repeat Tables 7 and 8, so the Table 7 cell at 900 gf / 0.75 differs here too.",
+    (
+        "Table 8",
+        300.0,
+        0.75,
+    ): "the paper computed Sm% from the rounded Sm: 2 x 0.75 x 35 / 300 = 17.5 -> 18; unrounded 17.28 -> 17.",
+    (
+        "Table 9",
+        900.0,
+        0.75,
+    ): "Table 9's SMDS rows repeat Tables 7 and 8, so the Table 7 cell at 900 gf / 0.75 differs here too.",
     ("Table 9 Sm%", 300.0, 0.75): "Table 9's SMDS rows repeat Table 8: the rounded-Sm cell at 300 gf / 0.75.",
 }
 
@@ -49,8 +73,15 @@ class Report:
     sections: list[str] = field(default_factory=list)
 
 
-def _agree(report: Report, table: str, computed: np.ndarray, published: np.ndarray, keys: list[tuple],
-           tolerance: float = 0.0, note: str = "") -> dict:
+def _agree(
+    report: Report,
+    table: str,
+    computed: np.ndarray,
+    published: np.ndarray,
+    keys: list[tuple],
+    tolerance: float = 0.0,
+    note: str = "",
+) -> dict:
     """Count cells equal after rounding (or within ``tolerance``) and record each that is not."""
     computed, published = np.asarray(computed, float), np.asarray(published, float)
     difference = np.abs(round_half_away(computed) - published)
@@ -58,11 +89,22 @@ def _agree(report: Report, table: str, computed: np.ndarray, published: np.ndarr
     for key, value, printed, ok in zip(keys, computed, published, equal):
         if not ok:
             cell = f"{display(key[0])} gf / {display(key[1], 2)}" if key[0] != 0.21 else f"t = {display(key[1], 1)} s"
-            report.discrepancies.append({"table": table, "cell": cell,
-                                         "computed": float(value), "published": float(printed),
-                                         "explanation": KNOWN.get((table, *map(float, key)), "not explained")})
-    entry = {"table": table, "cells": int(equal.size), "equal": int(equal.sum()),
-             "largest_difference": float(np.max(np.abs(computed - published))) if equal.size else 0.0, "note": note}
+            report.discrepancies.append(
+                {
+                    "table": table,
+                    "cell": cell,
+                    "computed": float(value),
+                    "published": float(printed),
+                    "explanation": KNOWN.get((table, *map(float, key)), "not explained"),
+                }
+            )
+    entry = {
+        "table": table,
+        "cells": int(equal.size),
+        "equal": int(equal.sum()),
+        "largest_difference": float(np.max(np.abs(computed - published))) if equal.size else 0.0,
+        "note": note,
+    }
     report.agreement.append(entry)
     return entry
 
@@ -77,15 +119,20 @@ def _save_figure(ax, out: Path, name: str, report: Report, svg: bool) -> None:
     figure = ax.figure
     for suffix in ("png", "svg") if svg else ("png",):
         with atomic_path(out / "figures" / f"{name}.{suffix}") as temporary:
-            figure.savefig(temporary, format=suffix, dpi=110, metadata={"Software": None} if suffix == "png" else {"Date": None})
+            figure.savefig(
+                temporary, format=suffix, dpi=110, metadata={"Software": None} if suffix == "png" else {"Date": None}
+            )
         report.files.append(f"figures/{name}.{suffix}")
 
 
 def _section(report: Report, title: str, entry: dict | None, *parts: str) -> None:
     lines = [f"## {title}", ""]
     if entry is not None:
-        lines += [f"Agreement: {entry['equal']} of {entry['cells']} cells equal after rounding; largest difference "
-                  f"{entry['largest_difference']:.2f}." + (f" {entry['note']}" if entry["note"] else ""), ""]
+        lines += [
+            f"Agreement: {entry['equal']} of {entry['cells']} cells equal after rounding; largest difference "
+            f"{entry['largest_difference']:.2f}." + (f" {entry['note']}" if entry["note"] else ""),
+            "",
+        ]
     report.sections.append("\n".join(lines + [p.rstrip() + "\n" for p in parts]))
 
 
@@ -94,15 +141,28 @@ def _tables_1_2(report: Report, out: Path) -> None:
     optimum = lowest_weighted_average(margins["sm_gf"].to_numpy())
     table2 = pd.DataFrame({"sm_gf": optimum.values_gf, "w": optimum.weights})
     _write_csv(out, "table2_lowest14.csv", table2, report)
-    entry = _agree(report, "Table 2", [optimum.average_gf], [46.0], [(300, 0.55)],
-                   note="The seed text's Table 2 weight row has one entry too many; the 14 values with their "
-                        "counts among the 70 margins are the ones below.")
+    entry = _agree(
+        report,
+        "Table 2",
+        [optimum.average_gf],
+        [46.0],
+        [(300, 0.55)],
+        note="The seed text's Table 2 weight row has one entry too many; the 14 values with their "
+        "counts among the 70 margins are the ones below.",
+    )
     report.figures["table2_weighted_average_gf"] = optimum.average_gf
-    shown = pd.DataFrame({"Sm (gf)": [display(v) for v in optimum.values_gf], "w": [display(v) for v in optimum.weights]}).T
+    shown = pd.DataFrame(
+        {"Sm (gf)": [display(v) for v in optimum.values_gf], "w": [display(v) for v in optimum.weights]}
+    ).T
     shown.columns = [str(c + 1) for c in shown.columns]
-    _section(report, "Tables 1 and 2: the lowest-14 weighted average", entry,
-             f"Table 1's 70 margins (300 gf, mu_s 0.55) give a weighted average of {optimum.average_gf:.2f} gf, "
-             "printed 46 in Table 2.", to_markdown(shown.reset_index().rename(columns={"index": ""})))
+    _section(
+        report,
+        "Tables 1 and 2: the lowest-14 weighted average",
+        entry,
+        f"Table 1's 70 margins (300 gf, mu_s 0.55) give a weighted average of {optimum.average_gf:.2f} gf, "
+        "printed 46 in Table 2.",
+        to_markdown(shown.reset_index().rename(columns={"index": ""})),
+    )
 
 
 def _tables_3_4(report: Report, out: Path, trials: Path, progress) -> Analysis:
@@ -114,20 +174,57 @@ def _tables_3_4(report: Report, out: Path, trials: Path, progress) -> Analysis:
     status_equal = int((merged["status"] == merged["status_paper"]).sum())
     ok = merged[(merged["status"] == "ok") & (merged["status_paper"] == "ok")]
     keys = list(zip(ok["weight_gf"], ok["cof"]))
-    entry3 = _agree(report, "Table 3", ok["sm_gf"], ok["sm_gf_paper"], keys,
-                    note=f"OL marked at the same points: {status_equal} of {len(merged)}.")
+    entry3 = _agree(
+        report,
+        "Table 3",
+        ok["sm_gf"],
+        ok["sm_gf_paper"],
+        keys,
+        note=f"OL marked at the same points: {status_equal} of {len(merged)}.",
+    )
     from smds_cli.margins import safety_margin_pct
 
-    entry4 = _agree(report, "Table 4", safety_margin_pct(ok["sm_gf"], ok["weight_gf"], ok["cof"]), ok["sm_pct_paper"], keys,
-                    note="Sm% is eq. 7 on each computed optimum.")
-    trials_note = ("The demo trial set is synthetic: its margins were planted from Tables 1 and 3 "
-                   "(datasets/demo/README.md), so Table 3's agreement checks the analysis, not the people.")
-    _section(report, "Tables 3 and 4: optimum margins from the trial logs", entry3, trials_note,
-             "Computed:", to_markdown(grid(analysis.optimum, "sm_gf", status="status")),
-             "Published:", to_markdown(grid(human, "sm_gf", status="status")))
-    _section(report, "Table 4 (Sm%)", entry4, "Computed:", to_markdown(grid(analysis.optimum.assign(
-        sm_pct=safety_margin_pct(analysis.optimum["sm_gf"], analysis.optimum["weight_gf"], analysis.optimum["cof"])),
-        "sm_pct", status="status")), "Published:", to_markdown(grid(human, "sm_pct", status="status")))
+    entry4 = _agree(
+        report,
+        "Table 4",
+        safety_margin_pct(ok["sm_gf"], ok["weight_gf"], ok["cof"]),
+        ok["sm_pct_paper"],
+        keys,
+        note="Sm% is eq. 7 on each computed optimum.",
+    )
+    trials_note = (
+        "The demo trial set is synthetic: its margins were planted from Tables 1 and 3 "
+        "(datasets/demo/README.md), so Table 3's agreement checks the analysis, not the people."
+    )
+    _section(
+        report,
+        "Tables 3 and 4: optimum margins from the trial logs",
+        entry3,
+        trials_note,
+        "Computed:",
+        to_markdown(grid(analysis.optimum, "sm_gf", status="status")),
+        "Published:",
+        to_markdown(grid(human, "sm_gf", status="status")),
+    )
+    _section(
+        report,
+        "Table 4 (Sm%)",
+        entry4,
+        "Computed:",
+        to_markdown(
+            grid(
+                analysis.optimum.assign(
+                    sm_pct=safety_margin_pct(
+                        analysis.optimum["sm_gf"], analysis.optimum["weight_gf"], analysis.optimum["cof"]
+                    )
+                ),
+                "sm_pct",
+                status="status",
+            )
+        ),
+        "Published:",
+        to_markdown(grid(human, "sm_pct", status="status")),
+    )
     return analysis
 
 
@@ -135,14 +232,21 @@ def _table_5(report: Report, system) -> None:
     published = pd.read_csv(dataset_path("paper", "table5_rules.csv"), comment="#")
     shipped = rule_grid(system)
     ft, fn, sm = system.inputs[0], system.inputs[1], system.outputs[0]
-    names = {(ft.terms[r.antecedent[0] - 1].name, fn.terms[r.antecedent[1] - 1].name): sm.terms[r.consequent[0] - 1].name
-             for r in system.rules}
+    names = {
+        (ft.terms[r.antecedent[0] - 1].name, fn.terms[r.antecedent[1] - 1].name): sm.terms[r.consequent[0] - 1].name
+        for r in system.rules
+    }
     equal = sum(names[(a, b)] == c for a, b, c in published.itertuples(index=False))
     entry = {"table": "Table 5", "cells": len(published), "equal": int(equal), "largest_difference": 0.0, "note": ""}
     report.agreement.append(entry)
     listing = "\n".join(f"- {v.name}: " + "; ".join(term_ranges(v)) for v in system.inputs + system.outputs)
-    _section(report, "The paper's SMDS: membership functions (Figures 7-9) and rules (Table 5)", entry, listing,
-             to_markdown(shipped))
+    _section(
+        report,
+        "The paper's SMDS: membership functions (Figures 7-9) and rules (Table 5)",
+        entry,
+        listing,
+        to_markdown(shipped),
+    )
 
 
 def _table_6(report: Report, out: Path, system) -> pd.DataFrame:
@@ -153,22 +257,52 @@ def _table_6(report: Report, out: Path, system) -> pd.DataFrame:
     keys = [(0.21, t) for t in published["time_s"].iloc[1:]]
     sm = _agree(report, "Table 6 Sm_s", first["sm_gf"].iloc[1:], published["sm_gf"].iloc[1:], keys)
     pct = _agree(report, "Table 6 Sm%", first["sm_pct"].iloc[1:], published["sm_pct"].iloc[1:], keys)
-    ft = _agree(report, "Table 6 Ft_s", first["ft_gf"].iloc[1:], published["ft_gf"].iloc[1:], keys, tolerance=2.0,
-                note="Forces are compared within 2 gf.")
-    fn = _agree(report, "Table 6 Fn_s", first["fn_gf"], published["fn_gf"], [(0.21, t) for t in published["time_s"]],
-                tolerance=2.0, note="Forces are compared within 2 gf.")
-    shown = pd.DataFrame({"Time (s)": [display(t, 1) for t in first["time_s"]],
-                          "Ft_s (gf)": [display(v) for v in first["ft_gf"]], "Fn_s (gf)": [display(v) for v in first["fn_gf"]],
-                          "Sm_s (gf)": [display(v) for v in first["sm_gf"]], "Sm%": [display(v) for v in first["sm_pct"]]})
+    ft = _agree(
+        report,
+        "Table 6 Ft_s",
+        first["ft_gf"].iloc[1:],
+        published["ft_gf"].iloc[1:],
+        keys,
+        tolerance=2.0,
+        note="Forces are compared within 2 gf.",
+    )
+    fn = _agree(
+        report,
+        "Table 6 Fn_s",
+        first["fn_gf"],
+        published["fn_gf"],
+        [(0.21, t) for t in published["time_s"]],
+        tolerance=2.0,
+        note="Forces are compared within 2 gf.",
+    )
+    shown = pd.DataFrame(
+        {
+            "Time (s)": [display(t, 1) for t in first["time_s"]],
+            "Ft_s (gf)": [display(v) for v in first["ft_gf"]],
+            "Fn_s (gf)": [display(v) for v in first["fn_gf"]],
+            "Sm_s (gf)": [display(v) for v in first["sm_gf"]],
+            "Sm%": [display(v) for v in first["sm_pct"]],
+        }
+    )
     steps = series[series["cof"] == 0.21]["step"].max()
-    text = (f"Sm_s {sm['equal']}/{sm['cells']} and Sm% {pct['equal']}/{pct['cells']} cells equal; Ft_s {ft['equal']}/"
-            f"{ft['cells']} and Fn_s {fn['equal']}/{fn['cells']} within 2 gf (largest {max(ft['largest_difference'], fn['largest_difference']):.2f} gf). "
-            f"The paper says the grasp at CoF 0.21 takes 7 s; here it ends after {steps} steps ({steps * 0.2:.1f} s), "
-            "when Ft_s passes 900 gf.")
+    text = (
+        f"Sm_s {sm['equal']}/{sm['cells']} and Sm% {pct['equal']}/{pct['cells']} cells equal; Ft_s {ft['equal']}/"
+        f"{ft['cells']} and Fn_s {fn['equal']}/{fn['cells']} within 2 gf "
+        f"(largest {max(ft['largest_difference'], fn['largest_difference']):.2f} gf). "
+        f"The paper says the grasp at CoF 0.21 takes 7 s; here it ends after {steps} steps ({steps * 0.2:.1f} s), "
+        "when Ft_s passes 900 gf."
+    )
     report.figures["closed_loop_cof_0.21_steps"] = int(steps)
     report.figures["closed_loop_lowest_sm_pct"] = float(series["sm_pct"].min())
-    _section(report, "Table 6 and Figures 12-13: the closed loop", None, text, to_markdown(shown),
-             "![Figure 12](figures/fig12_closed_loop_sm.png)", "![Figure 13](figures/fig13_closed_loop_sm_pct.png)")
+    _section(
+        report,
+        "Table 6 and Figures 12-13: the closed loop",
+        None,
+        text,
+        to_markdown(shown),
+        "![Figure 12](figures/fig12_closed_loop_sm.png)",
+        "![Figure 13](figures/fig13_closed_loop_sm_pct.png)",
+    )
     return series
 
 
@@ -180,10 +314,24 @@ def _tables_7_8(report: Report, out: Path, system) -> None:
     keys = list(zip(merged["weight_gf"], merged["cof"]))
     e7 = _agree(report, "Table 7", merged["sm_gf"], merged["sm_gf_paper"], keys)
     e8 = _agree(report, "Table 8", merged["sm_pct"], merged["sm_pct_paper"], keys)
-    _section(report, "Table 7: Sm of the lifting derivation", e7, "Computed:", to_markdown(grid(lift, "sm_gf")),
-             "Published:", to_markdown(grid(published, "sm_gf")))
-    _section(report, "Table 8: Sm% of the lifting derivation", e8, "Computed:", to_markdown(grid(lift, "sm_pct")),
-             "Published:", to_markdown(grid(published, "sm_pct")))
+    _section(
+        report,
+        "Table 7: Sm of the lifting derivation",
+        e7,
+        "Computed:",
+        to_markdown(grid(lift, "sm_gf")),
+        "Published:",
+        to_markdown(grid(published, "sm_gf")),
+    )
+    _section(
+        report,
+        "Table 8: Sm% of the lifting derivation",
+        e8,
+        "Computed:",
+        to_markdown(grid(lift, "sm_pct")),
+        "Published:",
+        to_markdown(grid(published, "sm_pct")),
+    )
 
 
 def _table_9(report: Report, out: Path, system, human: pd.DataFrame):
@@ -191,17 +339,30 @@ def _table_9(report: Report, out: Path, system, human: pd.DataFrame):
     _write_csv(out, "table9_comparison.csv", result.points, report)
     published = pd.read_csv(dataset_path("paper", "table9_comparison.csv"), comment="#")
     keys = list(zip(published["weight_gf"], published["cof"]))
-    e_sm = _agree(report, "Table 9", result.points["smds_sm_gf"], published["smds_sm_gf"], keys, note="SMDS row, Sm (gf).")
-    e_pct = _agree(report, "Table 9 Sm%", result.points["smds_sm_pct"], published["smds_sm_pct"], keys, note="SMDS row, Sm%.")
+    e_sm = _agree(
+        report, "Table 9", result.points["smds_sm_gf"], published["smds_sm_gf"], keys, note="SMDS row, Sm (gf)."
+    )
+    e_pct = _agree(
+        report, "Table 9 Sm%", result.points["smds_sm_pct"], published["smds_sm_pct"], keys, note="SMDS row, Sm%."
+    )
     report.figures.update({f"paper_smds_{k}": v for k, v in result.figures.items()})
     figures = result.figures
-    text = (f"Mean absolute error of the paper's SMDS against the humans: {figures['mean_abs_error_gf']:.2f} gf "
-            f"(largest {figures['max_abs_error_gf']:.2f} gf, RMSE {figures['rmse_gf']:.2f} gf); Sm% ranges: humans "
-            f"{figures['human_sm_pct_min']:.0f}-{figures['human_sm_pct_max']:.0f} %, SMDS "
-            f"{figures['smds_sm_pct_min']:.1f}-{figures['smds_sm_pct_max']:.1f} % (the paper: 9-20 % and 8-21 %).")
-    _section(report, "Table 9 and Figures 15-16: human against SMDS", e_sm,
-             f"SMDS Sm% row: {e_pct['equal']} of {e_pct['cells']} cells equal.", text, to_markdown(table9_layout(result)),
-             "![Figure 15](figures/fig15_comparison_sm.png)", "![Figure 16](figures/fig16_comparison_sm_pct.png)")
+    text = (
+        f"Mean absolute error of the paper's SMDS against the humans: {figures['mean_abs_error_gf']:.2f} gf "
+        f"(largest {figures['max_abs_error_gf']:.2f} gf, RMSE {figures['rmse_gf']:.2f} gf); Sm% ranges: humans "
+        f"{figures['human_sm_pct_min']:.0f}-{figures['human_sm_pct_max']:.0f} %, SMDS "
+        f"{figures['smds_sm_pct_min']:.1f}-{figures['smds_sm_pct_max']:.1f} % (the paper: 9-20 % and 8-21 %)."
+    )
+    _section(
+        report,
+        "Table 9 and Figures 15-16: human against SMDS",
+        e_sm,
+        f"SMDS Sm% row: {e_pct['equal']} of {e_pct['cells']} cells equal.",
+        text,
+        to_markdown(table9_layout(result)),
+        "![Figure 15](figures/fig15_comparison_sm.png)",
+        "![Figure 16](figures/fig16_comparison_sm_pct.png)",
+    )
     return result
 
 
@@ -217,24 +378,53 @@ def _design(report: Report, out: Path, human: pd.DataFrame, paper) -> None:
         report.figures[f"{name}_mean_abs_error_gf"] = design.fit["mean_abs_error_gf"]
         report.figures[f"{name}_loo_mean_abs_error_gf"] = design.cross_validation["mean_abs_error_gf"]
     report.figures["paper_smds_mean_abs_error_on_design_points_gf"] = design.paper_fit["mean_abs_error_gf"]
-    shown = pd.DataFrame([{"system": label, "MAE in-sample (gf)": display(fit["mean_abs_error_gf"], 2),
-                           "largest error (gf)": display(fit["max_abs_error_gf"], 2),
-                           "MAE leave-one-point-out (gf)": display(loo["mean_abs_error_gf"], 2)} for label, fit, loo in rows]
-                         + [{"system": "paper's SMDS", "MAE in-sample (gf)": display(design.paper_fit["mean_abs_error_gf"], 2),
-                             "largest error (gf)": display(design.paper_fit["max_abs_error_gf"], 2),
-                             "MAE leave-one-point-out (gf)": "—"}])
-    _section(report, "smds build-fis on the human table, beside the paper's SMDS", None,
-             "The design algorithm is in smds_cli/design.py; the systems are in designed/.", to_markdown(shown),
-             "Rule table of the tuned design:", to_markdown(rule_grid(design.system)))
+    shown = pd.DataFrame(
+        [
+            {
+                "system": label,
+                "MAE in-sample (gf)": display(fit["mean_abs_error_gf"], 2),
+                "largest error (gf)": display(fit["max_abs_error_gf"], 2),
+                "MAE leave-one-point-out (gf)": display(loo["mean_abs_error_gf"], 2),
+            }
+            for label, fit, loo in rows
+        ]
+        + [
+            {
+                "system": "paper's SMDS",
+                "MAE in-sample (gf)": display(design.paper_fit["mean_abs_error_gf"], 2),
+                "largest error (gf)": display(design.paper_fit["max_abs_error_gf"], 2),
+                "MAE leave-one-point-out (gf)": "—",
+            }
+        ]
+    )
+    _section(
+        report,
+        "smds build-fis on the human table, beside the paper's SMDS",
+        None,
+        "The design algorithm is in smds_cli/design.py; the systems are in designed/.",
+        to_markdown(shown),
+        "Rule table of the tuned design:",
+        to_markdown(rule_grid(design.system)),
+    )
 
 
-def _figures(report: Report, out: Path, system, series, comparison, analysis: Analysis, trials: Path, svg: bool) -> None:
+def _figures(
+    report: Report, out: Path, system, series, comparison, analysis: Analysis, trials: Path, svg: bool
+) -> None:
     from smds_cli import plotting
 
     for number, variable in zip((7, 8, 9), system.inputs + system.outputs):
-        _save_figure(plotting.plot_memberships(variable), out, f"fig{number:02d}_{variable.name.lower()}_memberships", report, svg)
+        _save_figure(
+            plotting.plot_memberships(variable),
+            out,
+            f"fig{number:02d}_{variable.name.lower()}_memberships",
+            report,
+            svg,
+        )
     _save_figure(plotting.plot_control_surface(system), out, "fig10_control_surface", report, svg)
-    _save_figure(plotting.plot_control_surface(system, style="heatmap"), out, "fig10_control_surface_heatmap", report, svg)
+    _save_figure(
+        plotting.plot_control_surface(system, style="heatmap"), out, "fig10_control_surface_heatmap", report, svg
+    )
     _save_figure(plotting.plot_closed_loop(series, "sm_gf"), out, "fig12_closed_loop_sm", report, svg)
     _save_figure(plotting.plot_closed_loop(series, "sm_pct"), out, "fig13_closed_loop_sm_pct", report, svg)
     _save_figure(plotting.plot_comparison(comparison.points, "sm_gf"), out, "fig15_comparison_sm", report, svg)
@@ -242,30 +432,57 @@ def _figures(report: Report, out: Path, system, series, comparison, analysis: An
     point = analysis.trials[(analysis.trials["weight_gf"] == 300) & (analysis.trials["cof"] == 0.55)]
     first = point.iloc[0]
     log = read_log(trials / first["file"])
-    ax = plotting.plot_trial(log, detect_liftoff(log.time_s, log.base_gf), title=f"Trial {first['trial_id']} (synthetic)")
+    ax = plotting.plot_trial(
+        log, detect_liftoff(log.time_s, log.base_gf), title=f"Trial {first['trial_id']} (synthetic)"
+    )
     _save_figure(ax, out, "trial_liftoff", report, svg)
     margins = pd.read_csv(dataset_path("paper", "table1_margins.csv"), comment="#")["sm_gf"].to_numpy()
     ax = plotting.plot_margin_distribution(margins, title="Table 1: the 70 margins at 300 gf, mu_s 0.55")
     _save_figure(ax, out, "table1_margins", report, svg)
-    report.sections.append("## Figures\n\n" + "\n".join(
-        f"![{name}](figures/{name}.png)" for name in
-        ("fig07_ft_s_memberships", "fig08_fn_s_memberships", "fig09_sm_s_memberships", "fig10_control_surface",
-         "fig10_control_surface_heatmap", "trial_liftoff", "table1_margins")) + "\n")
+    report.sections.append(
+        "## Figures\n\n"
+        + "\n".join(
+            f"![{name}](figures/{name}.png)"
+            for name in (
+                "fig07_ft_s_memberships",
+                "fig08_fn_s_memberships",
+                "fig09_sm_s_memberships",
+                "fig10_control_surface",
+                "fig10_control_surface_heatmap",
+                "trial_liftoff",
+                "table1_margins",
+            )
+        )
+        + "\n"
+    )
 
 
 def _markdown(report: Report) -> str:
-    header = ["# Islek & Ozdemir, reproduced by smds", "",
-              "Every table of the paper computed from the shipped data (`smds reproduce`), beside the published numbers.", "",
-              "| table | cells equal after rounding | largest difference |", "|---|---|---|"]
-    header += [f"| {a['table']} | {a['equal']} / {a['cells']} | {a['largest_difference']:.2f} |" for a in report.agreement]
+    header = [
+        "# Islek & Ozdemir, reproduced by smds",
+        "",
+        "Every table of the paper computed from the shipped data (`smds reproduce`), beside the published numbers.",
+        "",
+        "| table | cells equal after rounding | largest difference |",
+        "|---|---|---|",
+    ]
+    header += [
+        f"| {a['table']} | {a['equal']} / {a['cells']} | {a['largest_difference']:.2f} |" for a in report.agreement
+    ]
     header += ["", "## Discrepancies", ""]
-    header += [f"- {d['table']}, {d['cell']}: computed {d['computed']:.2f}, published {d['published']:g}. {d['explanation']}"
-               for d in report.discrepancies] or ["- none"]
+    header += [
+        f"- {d['table']}, {d['cell']}: computed {d['computed']:.2f}, published {d['published']:g}. {d['explanation']}"
+        for d in report.discrepancies
+    ] or ["- none"]
     return "\n".join(header) + "\n\n" + "\n".join(report.sections)
 
 
-def reproduce(out_dir: str | Path = "reports/paper", trials: str | Path | None = None, svg: bool = False,
-              progress: Callable[[int, int], None] | None = None) -> Report:
+def reproduce(
+    out_dir: str | Path = "reports/paper",
+    trials: str | Path | None = None,
+    svg: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> Report:
     """Reproduce the paper into ``out_dir``: tables (CSV), figures (PNG, SVG on request),
     ``report.md`` and ``report.json``. CSV and JSON outputs are the same on every run."""
     out = Path(out_dir)

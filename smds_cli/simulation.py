@@ -54,12 +54,21 @@ def lift_margins(system: FuzzySystem, weights_gf: np.ndarray, cofs: np.ndarray) 
     frictions = np.asarray(cofs, dtype=float)
     fn = slip_grip_force_gf(weights, frictions)
     sm = system.evaluate(np.column_stack([weights, fn]))[:, 0]
-    return pd.DataFrame({"weight_gf": weights, "cof": frictions, "fn_gf": fn, "sm_gf": sm,
-                         "sm_pct": safety_margin_pct(sm, weights, frictions)}, columns=LIFT_COLUMNS)
+    return pd.DataFrame(
+        {
+            "weight_gf": weights,
+            "cof": frictions,
+            "fn_gf": fn,
+            "sm_gf": sm,
+            "sm_pct": safety_margin_pct(sm, weights, frictions),
+        },
+        columns=LIFT_COLUMNS,
+    )
 
 
-def simulate_lift(system: FuzzySystem, weights_gf: Sequence[float] = PAPER_WEIGHTS_GF,
-                  cofs: Sequence[float] = PAPER_COFS) -> pd.DataFrame:
+def simulate_lift(
+    system: FuzzySystem, weights_gf: Sequence[float] = PAPER_WEIGHTS_GF, cofs: Sequence[float] = PAPER_COFS
+) -> pd.DataFrame:
     """The lifting derivation (Figure 14, Tables 7-8) on the grid of weights x CoFs, CoF-major."""
     weights = check_positive(weights_gf, "weights")
     frictions = check_positive(cofs, "cofs")
@@ -85,8 +94,12 @@ class GraspSettings:
             raise InputDataError(f"max_steps must be at least 1, but got {self.max_steps}")
 
 
-def simulate_grasp(system: FuzzySystem, cofs: Sequence[float] = GRASP_COFS, settings: GraspSettings = GraspSettings(),
-                   progress: Callable[[int], None] | None = None) -> pd.DataFrame:
+def simulate_grasp(
+    system: FuzzySystem,
+    cofs: Sequence[float] = GRASP_COFS,
+    settings: GraspSettings = GraspSettings(),
+    progress: Callable[[int], None] | None = None,
+) -> pd.DataFrame:
     """The closed grasp loop of Figure 11 for every CoF at once, one row per CoF and step.
 
     1. Step 0 (t = 0) holds the initial grip force only.
@@ -100,8 +113,19 @@ def simulate_grasp(system: FuzzySystem, cofs: Sequence[float] = GRASP_COFS, sett
     frictions = check_positive(cofs, "cofs")
     grip = np.full(frictions.size, settings.initial_grip_gf)
     running = np.ones(frictions.size, dtype=bool)
-    records = [pd.DataFrame({"cof": frictions, "step": 0, "time_s": 0.0, "ft_gf": np.nan, "fn_gf": grip,
-                             "sm_gf": np.nan, "sm_pct": np.nan})]
+    records = [
+        pd.DataFrame(
+            {
+                "cof": frictions,
+                "step": 0,
+                "time_s": 0.0,
+                "ft_gf": np.nan,
+                "fn_gf": grip,
+                "sm_gf": np.nan,
+                "sm_pct": np.nan,
+            }
+        )
+    ]
     outside = 0
     for step in range(1, settings.max_steps + 1):
         index = np.flatnonzero(running)
@@ -109,10 +133,19 @@ def simulate_grasp(system: FuzzySystem, cofs: Sequence[float] = GRASP_COFS, sett
         evaluation = evaluate(system, np.column_stack([ft, grip[index]]), warn=False, keep_firing=False)
         sm = evaluation.outputs[:, 0]
         outside += int(evaluation.out_of_range.any(axis=1).sum())
-        records.append(pd.DataFrame({
-            "cof": frictions[index], "step": step, "time_s": round(step * settings.step_s, 10), "ft_gf": ft,
-            "fn_gf": grip[index], "sm_gf": sm, "sm_pct": safety_margin_pct(sm, ft, frictions[index]),
-        }))
+        records.append(
+            pd.DataFrame(
+                {
+                    "cof": frictions[index],
+                    "step": step,
+                    "time_s": round(step * settings.step_s, 10),
+                    "ft_gf": ft,
+                    "fn_gf": grip[index],
+                    "sm_gf": sm,
+                    "sm_pct": safety_margin_pct(sm, ft, frictions[index]),
+                }
+            )
+        )
         if progress is not None:
             progress(step)
         done = (grip[index] >= settings.grip_limit_gf) | (ft >= settings.weight_limit_gf)
@@ -121,8 +154,12 @@ def simulate_grasp(system: FuzzySystem, cofs: Sequence[float] = GRASP_COFS, sett
         if not running.any():
             break
     if outside:
-        warnings.warn(f"closed loop: {outside} step(s) had Ft_s or Fn_s outside the SMDS's input ranges "
-                      "(a run's last step passes its limit); evaluated as they are", InputRangeWarning, stacklevel=2)
+        warnings.warn(
+            f"closed loop: {outside} step(s) had Ft_s or Fn_s outside the SMDS's input ranges "
+            "(a run's last step passes its limit); evaluated as they are",
+            InputRangeWarning,
+            stacklevel=2,
+        )
     series = pd.concat(records, ignore_index=True)
     order = {cof: k for k, cof in enumerate(frictions)}
     series = series.sort_values(["cof", "step"], key=lambda c: c.map(order) if c.name == "cof" else c, kind="stable")
@@ -140,19 +177,32 @@ def grasp_summary(series: pd.DataFrame, settings: GraspSettings = GraspSettings(
             stopped_by = "weight limit"
         else:
             stopped_by = "step limit"
-        rows.append({"cof": cof, "steps": int(last["step"]), "duration_s": float(last["time_s"]),
-                     "final_ft_gf": last["ft_gf"], "final_fn_gf": last["fn_gf"], "min_sm_gf": run["sm_gf"].min(),
-                     "min_sm_pct": run["sm_pct"].min(), "stopped_by": stopped_by})
+        rows.append(
+            {
+                "cof": cof,
+                "steps": int(last["step"]),
+                "duration_s": float(last["time_s"]),
+                "final_ft_gf": last["ft_gf"],
+                "final_fn_gf": last["fn_gf"],
+                "min_sm_gf": run["sm_gf"].min(),
+                "min_sm_pct": run["sm_pct"].min(),
+                "stopped_by": stopped_by,
+            }
+        )
     return pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
 
 
 def lift_layouts(lift: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
     """Tables 7 and 8 as the paper lays them out: CoFs down, weights across, rounded."""
-    return [("Sm (gf) of the SMDS lifting derivation (Table 7)", grid(lift, "sm_gf")),
-            ("Sm% of the SMDS lifting derivation (Table 8)", grid(lift, "sm_pct"))]
+    return [
+        ("Sm (gf) of the SMDS lifting derivation (Table 7)", grid(lift, "sm_gf")),
+        ("Sm% of the SMDS lifting derivation (Table 8)", grid(lift, "sm_pct")),
+    ]
 
 
 def grasp_layouts(series: pd.DataFrame, summary: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
     """The per-CoF summary and the closed-loop series (Table 6 layout per step), rounded."""
-    return [("Closed loop per CoF", displayed(summary, {"cof": 2, "duration_s": 1})),
-            ("Closed loop series (Table 6, Figures 12-13)", displayed(series, {"cof": 2, "time_s": 1}))]
+    return [
+        ("Closed loop per CoF", displayed(summary, {"cof": 2, "duration_s": 1})),
+        ("Closed loop series (Table 6, Figures 12-13)", displayed(series, {"cof": 2, "time_s": 1})),
+    ]

@@ -42,6 +42,7 @@ def to_records(table: pd.DataFrame) -> list[dict[str, object]]:
 
 def to_json(data: pd.DataFrame | dict) -> str:
     """JSON text: a table becomes a list of records; a dict may hold tables and figures."""
+
     def convert(value):
         if isinstance(value, pd.DataFrame):
             return to_records(value)
@@ -85,8 +86,14 @@ def to_markdown(table: pd.DataFrame, title: str | None = None) -> str:
 
 
 def _latex_escape(text: str) -> str:
-    for plain, escaped in (("\\", r"\textbackslash{}"), ("&", r"\&"), ("%", r"\%"), ("_", r"\_"), ("#", r"\#"),
-                           ("—", "---")):
+    for plain, escaped in (
+        ("\\", r"\textbackslash{}"),
+        ("&", r"\&"),
+        ("%", r"\%"),
+        ("_", r"\_"),
+        ("#", r"\#"),
+        ("—", "---"),
+    ):
         text = text.replace(plain, escaped)
     return text
 
@@ -98,8 +105,12 @@ def to_latex(table: pd.DataFrame, caption: str | None = None) -> str:
     lines = []
     if caption:
         lines += ["\\begin{table}", "\\centering", f"\\caption{{{_latex_escape(caption)}}}"]
-    lines += [f"\\begin{{tabular}}{{{align}}}", "\\toprule",
-              " & ".join(_latex_escape(str(c)) for c in cells.columns) + " \\\\", "\\midrule"]
+    lines += [
+        f"\\begin{{tabular}}{{{align}}}",
+        "\\toprule",
+        " & ".join(_latex_escape(str(c)) for c in cells.columns) + " \\\\",
+        "\\midrule",
+    ]
     lines += [" & ".join(_latex_escape(v) for v in row) + " \\\\" for row in cells.itertuples(index=False)]
     lines += ["\\bottomrule", "\\end{tabular}"]
     if caption:
@@ -107,8 +118,9 @@ def to_latex(table: pd.DataFrame, caption: str | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def grid(table: pd.DataFrame, value: str, row_label: str = "CoF", missing: str = "—",
-         status: str | None = None) -> pd.DataFrame:
+def grid(
+    table: pd.DataFrame, value: str, row_label: str = "CoF", missing: str = "—", status: str | None = None
+) -> pd.DataFrame:
     """The paper's layout of Tables 3, 4, 7 and 8: CoFs down (in first-seen order), weights across.
 
     Cells are displayed (rounded); where ``status`` names a column, cells whose status is not
@@ -131,8 +143,7 @@ def grid(table: pd.DataFrame, value: str, row_label: str = "CoF", missing: str =
     return pd.DataFrame(rows)
 
 
-def render(table: pd.DataFrame, fmt: str, title: str | None = None,
-           layout: pd.DataFrame | None = None) -> str:
+def render(table: pd.DataFrame, fmt: str, title: str | None = None, layout: pd.DataFrame | None = None) -> str:
     """Text of a table in a machine format (tidy ``table``) or a people format (``layout``)."""
     if fmt == "csv":
         return to_csv(table)

@@ -51,9 +51,15 @@ def read_manifest(folder: str | os.PathLike) -> pd.DataFrame:
     if not folder.is_dir():
         raise TrialSetError(f"{folder}: not a folder (expected a trial set holding trials.csv)")
     try:
-        manifest = pd.read_csv(path, comment="#", skipinitialspace=True, encoding="utf-8-sig",
-                               dtype={"trial_id": str, "subject": str, "file": str, "weight_gf": str, "cof": str},
-                               keep_default_na=False, na_values=[""])
+        manifest = pd.read_csv(
+            path,
+            comment="#",
+            skipinitialspace=True,
+            encoding="utf-8-sig",
+            dtype={"trial_id": str, "subject": str, "file": str, "weight_gf": str, "cof": str},
+            keep_default_na=False,
+            na_values=[""],
+        )
     except FileNotFoundError:
         raise TrialSetError(f"{path}: no such file (a trial set needs trials.csv)") from None
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as error:
@@ -148,14 +154,18 @@ def read_log(path: str | os.PathLike) -> TrialLog:
     good = np.isfinite(data).all(axis=1)
     dropped = int(data.shape[0] - good.sum())
     if dropped > MAX_BAD_ROW_FRACTION * data.shape[0]:
-        raise TrialRejected("bad_rows", f"{dropped} of {data.shape[0]} rows have a missing or non-numeric value "
-                                        f"(more than {MAX_BAD_ROW_FRACTION:.0%})")
+        raise TrialRejected(
+            "bad_rows",
+            f"{dropped} of {data.shape[0]} rows have a missing or non-numeric value "
+            f"(more than {MAX_BAD_ROW_FRACTION:.0%})",
+        )
     data = data[good] if dropped else data
     time_s = data[:, 0]
     steps = np.diff(time_s)
     if steps.size and not (steps > 0).all():
         row = int(np.flatnonzero(steps <= 0)[0])
-        raise TrialRejected("bad_time", f"time_s does not strictly increase (at {time_s[row + 1]:g} s after "
-                                        f"{time_s[row]:g} s)")
+        raise TrialRejected(
+            "bad_time", f"time_s does not strictly increase (at {time_s[row + 1]:g} s after {time_s[row]:g} s)"
+        )
     scale = [factor for _, factor in sources]
     return TrialLog(time_s, data[:, 1] * scale[0], data[:, 2] * scale[1], data[:, 3] * scale[2], dropped)

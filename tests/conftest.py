@@ -44,8 +44,12 @@ def _sorted_params(draw, count: int, low: float, high: float) -> tuple[float, ..
 @st.composite
 def terms(draw, low: float = 0.0, high: float = 10.0, shapes: tuple[str, ...] | None = None) -> Term:
     """A valid input/output term on [low, high] of any MATLAB shape."""
-    shape = draw(st.sampled_from(shapes or ("trimf", "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf",
-                                            "dsigmf", "psigmf", "smf", "zmf", "pimf")))
+    shape = draw(
+        st.sampled_from(
+            shapes
+            or ("trimf", "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf", "psigmf", "smf", "zmf", "pimf")
+        )
+    )
     span = high - low
     position = st.floats(low, high, allow_nan=False)
     width = st.floats(span / 20, span, allow_nan=False)
@@ -95,12 +99,16 @@ def mamdani_systems(draw, shapes=None, methods: bool = True) -> FuzzySystem:
         rules.append(Rule(antecedent, consequent, weight, draw(st.sampled_from(["and", "or"]))))
     options = {}
     if methods:
-        options = dict(and_method=draw(st.sampled_from(["min", "prod"])), or_method=draw(st.sampled_from(["max", "probor"])),
-                       implication=draw(st.sampled_from(["min", "prod"])),
-                       aggregation=draw(st.sampled_from(["max", "sum", "probor"])),
-                       defuzzification=draw(st.sampled_from(["centroid", "bisector", "mom", "som", "lom"])))
-    return FuzzySystem("random", "mamdani", inputs, outputs, tuple(rules), points=draw(st.sampled_from([11, 101, 257])),
-                       **options)
+        options = dict(
+            and_method=draw(st.sampled_from(["min", "prod"])),
+            or_method=draw(st.sampled_from(["max", "probor"])),
+            implication=draw(st.sampled_from(["min", "prod"])),
+            aggregation=draw(st.sampled_from(["max", "sum", "probor"])),
+            defuzzification=draw(st.sampled_from(["centroid", "bisector", "mom", "som", "lom"])),
+        )
+    return FuzzySystem(
+        "random", "mamdani", inputs, outputs, tuple(rules), points=draw(st.sampled_from([11, 101, 257])), **options
+    )
 
 
 def inputs_for(system: FuzzySystem, rng: np.random.Generator, n: int) -> np.ndarray:

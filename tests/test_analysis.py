@@ -51,8 +51,21 @@ def test_tables_3_match_the_paper_on_the_demo(demo):
 
 
 def test_output_columns(demo, tmp_path):
-    for column in ("trial_id", "subject", "weight_gf", "cof", "repetition", "status", "reason", "warnings",
-                   "liftoff_s", "weight_measured_gf", "fn_liftoff_gf", "sm_gf", "sm_pct"):
+    for column in (
+        "trial_id",
+        "subject",
+        "weight_gf",
+        "cof",
+        "repetition",
+        "status",
+        "reason",
+        "warnings",
+        "liftoff_s",
+        "weight_measured_gf",
+        "fn_liftoff_gf",
+        "sm_gf",
+        "sm_pct",
+    ):
         assert column in demo.trials.columns
     assert demo.optimum.columns[:7].tolist() == ["weight_gf", "cof", "status", "n_trials", "n_used", "sm_gf", "sm_pct"]
     paths = write_analysis(demo, tmp_path / "out")
@@ -90,8 +103,10 @@ def test_slippery_surfaces_cost_precision_as_eq3_says():
     error; at 1 kHz and 1 gf noise it still stays within 3 gf."""
     rng = np.random.default_rng(11)
     settings = SynthSettings(rate_hz=1000, noise_gf=1.0)
-    errors = [analyse_log(log_from(trial_trace(rng, settings, 300, 0.07, m)), 300, 0.07)["sm_gf"] - m
-              for m in rng.uniform(100, 250, 30)]
+    errors = [
+        analyse_log(log_from(trial_trace(rng, settings, 300, 0.07, m)), 300, 0.07)["sm_gf"] - m
+        for m in rng.uniform(100, 250, 30)
+    ]
     assert np.max(np.abs(errors)) < 3.0
 
 
@@ -101,8 +116,15 @@ def test_saturation_and_policies():
     saturated = analyse_log(log_from(trial_trace(rng, settings, 900, 0.14, 200.0)), 900, 0.14)
     assert saturated["status"] == "saturated" and "at or above its limit of 3100 gf" in saturated["reason"]
     assert np.isnan(saturated["sm_gf"])
-    trials = pd.DataFrame({"weight_gf": [900.0] * 3, "cof": [0.14] * 3, "status": ["ok", "ok", "saturated"],
-                           "sm_gf": [100.0, 110.0, np.nan], "subject": ["E1", "E2", "E3"]})
+    trials = pd.DataFrame(
+        {
+            "weight_gf": [900.0] * 3,
+            "cof": [0.14] * 3,
+            "status": ["ok", "ok", "saturated"],
+            "sm_gf": [100.0, 110.0, np.nan],
+            "subject": ["E1", "E2", "E3"],
+        }
+    )
     assert point_optima(trials)["status"].tolist() == ["OL"]
     excluded = point_optima(trials, AnalysisOptions(ol_policy="exclude")).iloc[0]
     assert excluded["status"] == "ok" and excluded["sm_gf"] == 105.0
@@ -128,8 +150,13 @@ def test_no_baseline_when_the_fingers_are_already_on():
     rng = np.random.default_rng(2)
     trace = trial_trace(rng, SynthSettings(rate_hz=200), 300, 0.55, 40.0)
     late = trace["time_s"] >= 0.25
-    log = TrialLog(trace["time_s"][late] - 0.25, trace["grip_thumb_gf"][late], trace["grip_index_gf"][late],
-                   trace["base_gf"][late], 0)
+    log = TrialLog(
+        trace["time_s"][late] - 0.25,
+        trace["grip_thumb_gf"][late],
+        trace["grip_index_gf"][late],
+        trace["base_gf"][late],
+        0,
+    )
     with pytest.raises(TrialRejected) as rejected:
         analyse_log(log, 300, 0.55)
     assert rejected.value.status == "no_baseline"

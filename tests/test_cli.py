@@ -227,7 +227,9 @@ def test_build_fis_end_to_end_from_the_demo_analysis(tmp_path):
 
 def test_build_fis_bad_table_writes_nothing(tmp_path):
     table = tmp_path / "human.csv"
-    table.write_text("weight_gf,cof,status,n_trials,n_used,sm_gf,sm_pct\n300,0.5,ok,70,70,40,13\n500,0.5,ok,70,70,60,12\n")
+    table.write_text(
+        "weight_gf,cof,status,n_trials,n_used,sm_gf,sm_pct\n300,0.5,ok,70,70,40,13\n500,0.5,ok,70,70,60,12\n"
+    )
     result = run("build-fis", table, "--out", tmp_path / "s.json")
     assert result.exit_code == 1 and "fewer points than sets" in result.stderr
     assert not (tmp_path / "s.json").exists()

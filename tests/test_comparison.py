@@ -39,8 +39,13 @@ def test_error_figures(result):
 
 
 def test_ol_points_are_left_out_and_listed(result):
-    assert result.left_out[["weight_gf", "cof"]].values.tolist() == [[500, 0.07], [700, 0.14], [700, 0.07],
-                                                                      [900, 0.14], [900, 0.07]]
+    assert result.left_out[["weight_gf", "cof"]].values.tolist() == [
+        [500, 0.07],
+        [700, 0.14],
+        [700, 0.07],
+        [900, 0.14],
+        [900, 0.07],
+    ]
 
 
 def test_layout_has_human_and_smds_rows(result):

@@ -18,12 +18,31 @@ def test_paper_smds_is_the_papers(paper_system):
     (sm,) = paper_system.outputs
     assert (ft.range, fn.range, sm.range) == ((0, 900), (0, 2800), (0, 300))
     # "VL (very light): [0, 0, 100, 300]; L (light): [100, 300, 500]; ... VH (very heavy): [700, 900, +inf, +inf]"
-    assert [t.params for t in ft.terms] == [(0, 0, 100, 300), (100, 300, 500), (300, 500, 700), (500, 700, 900),
-                                            (700, 900, math.inf, math.inf)]
-    assert [t.params for t in fn.terms] == [(0, 0, 100, 400), (100, 400, 750), (400, 750, 1000), (750, 1000, 1600),
-                                            (1000, 1600, 2500), (1600, 2500, 2800), (2500, 2800, math.inf, math.inf)]
-    assert [t.params for t in sm.terms] == [(0, 0, 22, 60), (22, 60, 90), (60, 90, 117), (90, 117, 147),
-                                            (117, 147, 187), (147, 187, 243), (187, 243, math.inf, math.inf)]
+    assert [t.params for t in ft.terms] == [
+        (0, 0, 100, 300),
+        (100, 300, 500),
+        (300, 500, 700),
+        (500, 700, 900),
+        (700, 900, math.inf, math.inf),
+    ]
+    assert [t.params for t in fn.terms] == [
+        (0, 0, 100, 400),
+        (100, 400, 750),
+        (400, 750, 1000),
+        (750, 1000, 1600),
+        (1000, 1600, 2500),
+        (1600, 2500, 2800),
+        (2500, 2800, math.inf, math.inf),
+    ]
+    assert [t.params for t in sm.terms] == [
+        (0, 0, 22, 60),
+        (22, 60, 90),
+        (60, 90, 117),
+        (90, 117, 147),
+        (117, 147, 187),
+        (147, 187, 243),
+        (187, 243, math.inf, math.inf),
+    ]
     assert [t.name for t in sm.terms] == ["VVL", "VL", "L", "N", "M", "MM", "TMM"]
 
 
@@ -31,8 +50,10 @@ def test_rules_are_table5(paper_system):
     table5 = read("table5_rules.csv")
     ft, fn = paper_system.inputs
     sm = paper_system.outputs[0]
-    rules = {(ft.terms[r.antecedent[0] - 1].name, fn.terms[r.antecedent[1] - 1].name): sm.terms[r.consequent[0] - 1].name
-             for r in paper_system.rules}
+    rules = {
+        (ft.terms[r.antecedent[0] - 1].name, fn.terms[r.antecedent[1] - 1].name): sm.terms[r.consequent[0] - 1].name
+        for r in paper_system.rules
+    }
     assert len(paper_system.rules) == 35 == len(rules)
     assert rules == {(a, b): c for a, b, c in table5.itertuples(index=False)}
     assert rules[("MW", "MH")] == "MM"  # the paper's example rule
@@ -67,8 +88,17 @@ def test_table9_smds_rows_are_tables_7_and_8():
     assert table9["smds_sm_pct"].tolist() == table9["sm_pct"].tolist()
 
 
-@pytest.mark.parametrize("name", ["human_optimum.csv", "table1_margins.csv", "table5_rules.csv",
-                                  "table6_closed_loop.csv", "table7_8_lift.csv", "table9_comparison.csv"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "human_optimum.csv",
+        "table1_margins.csv",
+        "table5_rules.csv",
+        "table6_closed_loop.csv",
+        "table7_8_lift.csv",
+        "table9_comparison.csv",
+    ],
+)
 def test_every_table_says_where_it_comes_from(name):
     first = dataset_path("paper", name).read_text().splitlines()[0]
     assert first.startswith("# Islek & Ozdemir, Table")

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from smds_cli.design import DesignSettings, build_fis, design_from_points, optimal_clusters, _training_points
+from smds_cli.design import DesignSettings, _training_points, build_fis, design_from_points, optimal_clusters
 from smds_cli.errors import DesignError, InputDataError
 from smds_cli.human_table import read_human_table, validate_human_table
 from smds_cli.loading import dataset_path
@@ -105,8 +105,9 @@ def test_any_table_gives_a_monotone_rule_table(margins):
 @given(margins_strategy, st.integers(1, 200))
 def test_adding_a_constant_moves_the_sets_not_the_rules(margins, shift):
     base, _ = design_from_points(_training_points(ok_table(margins), DesignSettings()), DesignSettings())
-    moved, _ = design_from_points(_training_points(ok_table([m + shift for m in margins]), DesignSettings()),
-                                  DesignSettings())
+    moved, _ = design_from_points(
+        _training_points(ok_table([m + shift for m in margins]), DesignSettings()), DesignSettings()
+    )
     assert rule_table(base).tolist() == rule_table(moved).tolist()
     for a, b in zip(base.outputs[0].terms, moved.outputs[0].terms):
         assert [p + shift if math.isfinite(p) else p for p in a.params[1:]] == pytest.approx(list(b.params[1:]))

@@ -13,8 +13,10 @@ def test_evaluates_named_columns_in_any_order(tmp_path, paper_system):
     assert result.columns.tolist() == ["Ft_s", "Fn_s", "Sm_s"]
 
 
-@pytest.mark.parametrize(("text", "message"), [("Ft_s\n1\n", "missing input column"),
-                                               ("Ft_s,Fn_s\n1,x\n", "row 2, column Fn_s: expected a number")])
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [("Ft_s\n1\n", "missing input column"), ("Ft_s,Fn_s\n1,x\n", "row 2, column Fn_s: expected a number")],
+)
 def test_bad_tables(tmp_path, paper_system, text, message):
     path = tmp_path / "in.csv"
     path.write_text(text)

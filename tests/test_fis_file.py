@@ -36,11 +36,22 @@ def test_matlab_file_rewritten_keeps_its_meaning(tmp_path):
 
 def strip_extras(system: FuzzySystem) -> FuzzySystem:
     """What a .fis file can hold: no labels, units or sample count."""
+
     def plain(v: Variable) -> Variable:
         return Variable(v.name, v.range, tuple(Term(t.name, t.shape, t.params) for t in v.terms))
-    return FuzzySystem(system.name, system.type, tuple(map(plain, system.inputs)), tuple(map(plain, system.outputs)),
-                       system.rules, system.and_method, system.or_method, system.implication, system.aggregation,
-                       system.defuzzification)
+
+    return FuzzySystem(
+        system.name,
+        system.type,
+        tuple(map(plain, system.inputs)),
+        tuple(map(plain, system.outputs)),
+        system.rules,
+        system.and_method,
+        system.or_method,
+        system.implication,
+        system.aggregation,
+        system.defuzzification,
+    )
 
 
 @settings(max_examples=150, suppress_health_check=[HealthCheck.too_slow])
@@ -64,15 +75,19 @@ def test_numbers_are_written_exactly():
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("[System]\nName='x'\nType='mamdani'\n[Input1]\nName='a'\nRange=[0 1]\nNumMFs=1\nMF1='lo':'trimf',[0 1]\n",
-         "trimf takes 3 parameters"),
+        (
+            "[System]\nName='x'\nType='mamdani'\n[Input1]\nName='a'\nRange=[0 1]\nNumMFs=1\nMF1='lo':'trimf',[0 1]\n",
+            "trimf takes 3 parameters",
+        ),
         ("[System]\nName='x'\nType='mamdani'\n[Input1]\nName='a'\nRange=[0 1]\nMF1='lo':'wiggle',[0 1]\n", "wiggle"),
         ("[System]\nName='x'\nBogus=1\n", "line 3: unsupported key 'Bogus'"),
         ("Name='x'\n", "line 1: expected a section header"),
         ("[System]\nName='x'\n[Input1]\nName='a'\nRange=[0 one]\n", "line 5: expected a number, but got 'one'"),
-        ("[System]\nName='x'\nType='mamdani'\n[Input1]\nName='a'\nRange=[0 1]\nMF1='lo':'trimf',[0 0 1]\n"
-         "[Output1]\nName='y'\nRange=[0 1]\nMF1='lo':'trimf',[0 0 1]\n[Rules]\n1 1 (1) : 1\n1, 1 (1) : 3\n",
-         "line 14: expected connective 1 (AND) or 2 (OR)"),
+        (
+            "[System]\nName='x'\nType='mamdani'\n[Input1]\nName='a'\nRange=[0 1]\nMF1='lo':'trimf',[0 0 1]\n"
+            "[Output1]\nName='y'\nRange=[0 1]\nMF1='lo':'trimf',[0 0 1]\n[Rules]\n1 1 (1) : 1\n1, 1 (1) : 3\n",
+            "line 14: expected connective 1 (AND) or 2 (OR)",
+        ),
         ("[System]\nName='x'\nType='fuzzy-type-2'\n", "unsupported system type"),
         ("[System]\nName='x'\n[Input2]\nName='a'\nRange=[0 1]\n", "numbered 1, 2, ..."),
         ("[System]\nName='x'\n[Weird]\n", "unsupported section [Weird]"),
@@ -84,8 +99,10 @@ def test_malformed_files_give_errors_naming_the_place(text, message):
 
 
 def test_old_rule_layout_without_comma_reads():
-    text = ("[System]\nName='x'\nType='mamdani'\n[Input1]\nName='a'\nRange=[0 1]\nMF1='lo':'trimf',[0 0 1]\n"
-            "[Output1]\nName='y'\nRange=[0 1]\nMF1='lo':'trimf',[0 0 1]\n[Rules]\n1 1 0.5 1\n")
+    text = (
+        "[System]\nName='x'\nType='mamdani'\n[Input1]\nName='a'\nRange=[0 1]\nMF1='lo':'trimf',[0 0 1]\n"
+        "[Output1]\nName='y'\nRange=[0 1]\nMF1='lo':'trimf',[0 0 1]\n[Rules]\n1 1 0.5 1\n"
+    )
     assert loads(text).rules == (Rule((1,), (1,), 0.5, "and"),)
 
 

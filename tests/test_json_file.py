@@ -20,10 +20,16 @@ def test_write_then_read_is_the_identity(system):
 def test_paper_json_is_readable_by_a_person(paper_system):
     data = system_to_dict(paper_system)
     assert data["format"] == "smds-fis" and data["version"] == 1
-    assert data["inputs"][0]["terms"][4] == {"name": "VH", "shape": "trapmf", "params": [700, 900, "inf", "inf"],
-                                             "label": "very heavy"}
+    assert data["inputs"][0]["terms"][4] == {
+        "name": "VH",
+        "shape": "trapmf",
+        "params": [700, 900, "inf", "inf"],
+        "label": "very heavy",
+    }
     # "If Ft_s is MW and Fn_s is MH, then Sm_s is MM" (the paper's example rule)
-    assert {"if": {"Ft_s": "MW", "Fn_s": "MH"}, "then": {"Sm_s": "MM"}, "connective": "and", "weight": 1} in data["rules"]
+    assert {"if": {"Ft_s": "MW", "Fn_s": "MH"}, "then": {"Sm_s": "MM"}, "connective": "and", "weight": 1} in data[
+        "rules"
+    ]
 
 
 def test_not_and_dont_care_are_written_with_names(paper_system):
@@ -41,7 +47,10 @@ def test_not_and_dont_care_are_written_with_names(paper_system):
     [
         (lambda d: d.update(format="other"), "format"),
         (lambda d: d.update(version=99), "expected version 1, but got 99"),
-        (lambda d: d["inputs"][0]["terms"][0].update(params=[0, "x", 1, 2]), r"inputs\[0\].*params\[1\]: expected a number"),
+        (
+            lambda d: d["inputs"][0]["terms"][0].update(params=[0, "x", 1, 2]),
+            r"inputs\[0\].*params\[1\]: expected a number",
+        ),
         (lambda d: d["rules"][0]["if"].update(Ft_s="HEAVY"), "has no term 'HEAVY'"),
         (lambda d: d["rules"][0]["if"].update(Grip="L"), "no variable 'Grip'"),
         (lambda d: d.update(defuzzification="median"), "defuzzification must be one of"),

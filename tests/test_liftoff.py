@@ -28,8 +28,7 @@ def test_noise_of_a_few_gf_moves_it_by_a_few_ms_at_most(rate_hz, bound_s):
     """3 gf of noise and a 7 gf offset: within 6 ms at 100 Hz (under one sample), 3 ms at 1 kHz."""
     rng = np.random.default_rng(3)
     time_s, base = fall(rate_hz)
-    moved = [abs(detect_liftoff(time_s, base + rng.normal(0, 3.0, base.size) + 7.0).time_s - 1.0037)
-             for _ in range(50)]
+    moved = [abs(detect_liftoff(time_s, base + rng.normal(0, 3.0, base.size) + 7.0).time_s - 1.0037) for _ in range(50)]
     assert max(moved) < bound_s
 
 

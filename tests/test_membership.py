@@ -27,7 +27,12 @@ def test_trapmf_shoulders_and_infinite_feet():
     # Ft_s "VL (very light): [0, 0, 100, 300]" of the paper: a left shoulder from 0.
     assert trapmf(x, (0, 0, 100, 300)).tolist() == [0.0, 1.0, 1.0, 0.5, 0.0, 0.0]
     # Fn_s "VH: [2500, 2800, +inf, +inf]": stays 1 past the range, as Table 7 needs at 6429 gf.
-    assert trapmf(np.array([2500.0, 2650.0, 2800.0, 6429.0]), (2500, 2800, math.inf, math.inf)).tolist() == [0.0, 0.5, 1.0, 1.0]
+    assert trapmf(np.array([2500.0, 2650.0, 2800.0, 6429.0]), (2500, 2800, math.inf, math.inf)).tolist() == [
+        0.0,
+        0.5,
+        1.0,
+        1.0,
+    ]
     assert trapmf(np.array([-1e9, 0.0, 5.0]), (-math.inf, -math.inf, 0, 10)).tolist() == [1.0, 1.0, 0.5]
 
 

@@ -39,7 +39,12 @@ def test_report_files(runs):
     assert "| Table 7 | 19 / 20 |" in text and "![Figure 12](figures/fig12_closed_loop_sm.png)" in text
     data = json.loads((folder / "report.json").read_text())
     assert {"agreement", "discrepancies", "figures"} <= set(data)
-    for name in ("fig07_ft_s_memberships", "fig10_control_surface", "fig13_closed_loop_sm_pct", "fig16_comparison_sm_pct"):
+    for name in (
+        "fig07_ft_s_memberships",
+        "fig10_control_surface",
+        "fig13_closed_loop_sm_pct",
+        "fig16_comparison_sm_pct",
+    ):
         assert (folder / "figures" / f"{name}.png").stat().st_size > 10000
 
 

@@ -13,8 +13,15 @@ def test_validation_collects_every_problem():
     with pytest.raises(SystemDefinitionError) as error:
         FuzzySystem("s", "mamdani", (X,), (bad_var,), (Rule((2,), (1,), 1.5),), aggregation="avg")
     message = str(error.value)
-    for part in ("aggregation must be one of", "low < high", "duplicate term names", "must not decrease",
-                 "non-zero sigma", "rule 1 names term 2", "weight must be in [0, 1]"):
+    for part in (
+        "aggregation must be one of",
+        "low < high",
+        "duplicate term names",
+        "must not decrease",
+        "non-zero sigma",
+        "rule 1 names term 2",
+        "weight must be in [0, 1]",
+    ):
         assert part in message
 
 

@@ -25,8 +25,14 @@ def test_display_rounds_half_away_and_marks_missing():
 
 
 def test_grid_is_the_papers_layout_with_ol():
-    table = pd.DataFrame({"weight_gf": [300, 500, 300, 500], "cof": [0.75, 0.75, 0.07, 0.07],
-                          "sm_gf": [33.4, 51.0, 174.0, np.nan], "status": ["ok", "ok", "ok", "OL"]})
+    table = pd.DataFrame(
+        {
+            "weight_gf": [300, 500, 300, 500],
+            "cof": [0.75, 0.75, 0.07, 0.07],
+            "sm_gf": [33.4, 51.0, 174.0, np.nan],
+            "status": ["ok", "ok", "ok", "OL"],
+        }
+    )
     layout = grid(table, "sm_gf", status="status")
     assert layout.values.tolist() == [["0.75", "33", "51"], ["0.07", "174", "OL"]]
     assert layout.columns.tolist() == ["CoF", "300 gf", "500 gf"]

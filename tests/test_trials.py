@@ -8,7 +8,8 @@ from smds_cli.trials import GF_PER_NEWTON, TrialRejected, read_log, read_manifes
 
 HEADER = "trial_id,subject,weight_gf,cof,repetition,file\n"
 LOG = "time_s,grip_thumb_gf,grip_index_gf,base_gf\n" + "".join(
-    f"{k / 100:.2f},{k:.1f},{k:.1f},{300 - k:.1f}\n" for k in range(200))
+    f"{k / 100:.2f},{k:.1f},{k:.1f},{300 - k:.1f}\n" for k in range(200)
+)
 
 
 def write_set(tmp_path, rows: str):
@@ -47,7 +48,9 @@ def test_manifest_keeps_other_columns(tmp_path):
 
 
 def test_log_with_bom_crlf_comments_and_newtons(tmp_path):
-    text = "# recorded 2020\r\n# rig 2\r\ntime_s,grip_thumb_N,grip_index_gf,base_gf,temp\r\n0,1,2,3,x\r\n0.1,2,3,4,y\r\n"
+    text = (
+        "# recorded 2020\r\n# rig 2\r\ntime_s,grip_thumb_N,grip_index_gf,base_gf,temp\r\n0,1,2,3,x\r\n0.1,2,3,4,y\r\n"
+    )
     path = tmp_path / "log.csv"
     path.write_bytes(b"\xef\xbb\xbf" + text.encode())
     log = read_log(path)
@@ -64,10 +67,16 @@ def test_log_with_bom_crlf_comments_and_newtons(tmp_path):
         ("time_s,grip_thumb_gf,grip_index_gf,base_gf\n", "empty", "no samples"),
         ("time_s,grip_thumb_gf,base_gf\n0,1,2\n", "bad_columns", "no grip_index_gf (or grip_index_N) column"),
         ("t,grip_thumb_gf,grip_index_gf,base_gf\n0,1,2,3\n", "bad_columns", "no time_s column"),
-        ("time_s,grip_thumb_gf,grip_index_gf,base_gf\n0,1,1,1\n0.2,1,1,1\n0.1,1,1,1\n", "bad_time",
-         "does not strictly increase"),
-        (LOG.replace("0.50,50.0", "0.50,oops", 1).replace("0.60,60.0", "0.60,", 1).replace("0.70,70.0", "0.70,-", 1),
-         "bad_rows", "3 of 200 rows have a missing or non-numeric value"),
+        (
+            "time_s,grip_thumb_gf,grip_index_gf,base_gf\n0,1,1,1\n0.2,1,1,1\n0.1,1,1,1\n",
+            "bad_time",
+            "does not strictly increase",
+        ),
+        (
+            LOG.replace("0.50,50.0", "0.50,oops", 1).replace("0.60,60.0", "0.60,", 1).replace("0.70,70.0", "0.70,-", 1),
+            "bad_rows",
+            "3 of 200 rows have a missing or non-numeric value",
+        ),
     ],
 )
 def test_log_defects(tmp_path, content, status, reason):
