@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from smds_cli.defuzzify import defuzzify
 from smds_cli.errors import InputDataError, InputRangeWarning, NoRuleFiredWarning
 from smds_cli.membership import membership
 from smds_cli.system import FuzzySystem
@@ -260,34 +261,6 @@ def _implied(system: FuzzySystem, strengths: np.ndarray, table: np.ndarray) -> n
     for strength, row in zip(strengths, table):
         _aggregate_into(system, aggregated, strength, row)
     return aggregated
-
-
-def defuzzify(method: str, x: np.ndarray, mu: np.ndarray) -> np.ndarray:
-    """Crisp values (cases,) of sampled fuzzy sets mu (cases, points) on x (points,), as MATLAB.
-
-    centroid: sum(x mu) / sum(mu); bisector: the first sample where the running sum of mu
-    reaches half its total; mom: mean of the samples at the maximum; som / lom: the sample at
-    the maximum smallest / largest in magnitude. Rows whose mu sums to 0 give NaN.
-    """
-    if mu.shape[1] == 0:
-        return np.full(mu.shape[0], np.nan)
-    total = mu.sum(axis=1)
-    empty = total == 0
-    with np.errstate(invalid="ignore", divide="ignore"):
-        if method == "centroid":
-            result = (mu @ x) / total
-        elif method == "bisector":
-            reached = np.cumsum(mu, axis=1) >= (total / 2.0)[:, None]
-            result = x[np.argmax(reached, axis=1)]
-        else:
-            at_max = mu == mu.max(axis=1, keepdims=True)
-            if method == "mom":
-                result = (at_max @ x) / at_max.sum(axis=1)
-            else:
-                magnitude = np.where(at_max, np.abs(x), np.inf if method == "som" else -np.inf)
-                pick = np.argmin(magnitude, axis=1) if method == "som" else np.argmax(magnitude, axis=1)
-                result = x[pick]
-    return np.where(empty, np.nan, result)
 
 
 def _group_codes(active: np.ndarray) -> np.ndarray:

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from smds_cli.inference import CompiledSystem, OutputPlan, defuzzify
+from smds_cli.defuzzify import defuzzify
+from smds_cli.inference import CompiledSystem, OutputPlan
 from smds_cli.membership import membership
 from smds_cli.system import FuzzySystem
 

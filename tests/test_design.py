@@ -9,7 +9,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from smds_cli.design import DesignSettings, _training_points, build_fis, design_from_points, optimal_clusters
+from smds_cli.design import DesignSettings, _training_points, build_fis, design_from_points
 from smds_cli.errors import DesignError, InputDataError
 from smds_cli.human_table import read_human_table, validate_human_table
 from smds_cli.loading import dataset_path
@@ -78,10 +78,6 @@ def test_closed_loop_lifts_at_every_cof(which, request):
     summary = grasp_summary(series, loop_settings)
     assert set(summary["stopped_by"]) <= {"grip limit", "weight limit"}
     assert (series["sm_gf"].dropna() > 0).all()
-
-
-def test_optimal_clusters():
-    assert optimal_clusters(np.array([1.0, 2.0, 10.0, 11.0, 30.0]), 3).tolist() == [1.5, 10.5, 30.0]
 
 
 def ok_table(margins, weights=(300, 500, 700, 900), cofs=(0.75, 0.55, 0.28, 0.14)):

@@ -9,8 +9,9 @@ import skfuzzy
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from smds_cli.defuzzify import defuzzify
 from smds_cli.errors import InputDataError, InputRangeWarning, NoRuleFiredWarning
-from smds_cli.inference import aggregated_membership, defuzzify, evaluate
+from smds_cli.inference import aggregated_membership, evaluate
 from smds_cli.system import FuzzySystem, Rule, Term, Variable
 
 from .conftest import inputs_for, mamdani_systems
@@ -117,19 +118,6 @@ def test_not_dont_care_or_and_weights():
     np.testing.assert_allclose(result.firing_strengths[0], [0.1, 0.8])
 
 
-def test_defuzzifiers_follow_matlab_definitions():
-    x = np.array([-2.0, -1.0, 0.0, 1.0, 2.0])
-    mu = np.array([[1.0, 0.5, 0.0, 0.5, 1.0], [0.0, 0.2, 0.6, 0.2, 0.0]])
-    assert defuzzify("centroid", x, mu).tolist() == [0.0, 0.0]
-    assert defuzzify("mom", x, mu).tolist() == [0.0, 0.0]
-    # som / lom pick by magnitude; ties keep the first (MATLAB's min/max of abs).
-    assert defuzzify("som", x, mu).tolist() == [-2.0, 0.0]
-    assert defuzzify("lom", x, mu).tolist() == [-2.0, 0.0]
-    # bisector: the first sample where the running sum reaches half the total.
-    assert defuzzify("bisector", x, mu).tolist() == [-1.0, 0.0]
-    assert np.isnan(defuzzify("centroid", x, np.zeros((1, 5)))[0])
-
-
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mamdani_systems(), st.integers(0, 2**32 - 1))
 def test_batch_equals_plain_reference_for_every_method(system, seed):
@@ -209,3 +197,57 @@ def test_bad_inputs_are_errors_naming_the_variable(paper_system):
         paper_system.evaluate(np.zeros((3, 3)))
     with pytest.raises(InputDataError, match="'Fn_s' in row 2"):
         paper_system.evaluate(np.array([[1.0, 2.0], [1.0, np.nan]]))
+
+
+def skfuzzy_membership(term, x):
+    """A term's degrees from scikit-fuzzy's own function (its parameter order where it differs)."""
+    p = term.params
+    if term.shape == "trimf":
+        return skfuzzy.trimf(x, list(p))
+    if term.shape == "trapmf":
+        return skfuzzy.trapmf(x, [max(min(v, 1e12), -1e12) for v in p])
+    if term.shape == "gaussmf":
+        return skfuzzy.gaussmf(x, p[1], p[0])
+    if term.shape == "gbellmf":
+        return skfuzzy.gbellmf(x, p[0], p[1], p[2])
+    return skfuzzy.sigmf(x, p[1], p[0])
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    mamdani_systems(shapes=("trimf", "trapmf", "gaussmf", "gbellmf", "sigmf"), methods=False), st.integers(0, 2**32 - 1)
+)
+def test_random_systems_aggregate_as_scikit_fuzzy_does(system, seed):
+    """min-max Mamdani aggregation written with scikit-fuzzy's memberships and fuzzy operators."""
+    rows = inputs_for(system, np.random.default_rng(seed), 5)
+    for o, output in enumerate(system.outputs):
+        x, mu = aggregated_membership(system, rows, o)
+        for row, got in zip(rows, mu):
+            expected = np.zeros_like(x)
+            for rule in system.rules:
+                degrees = []
+                for variable, index, value in zip(system.inputs, rule.antecedent, row):
+                    if index == 0:
+                        degrees.append(1.0 if rule.connective == "and" else 0.0)
+                        continue
+                    degree = float(skfuzzy_membership(variable.terms[abs(index) - 1], np.array([value]))[0])
+                    degrees.append(1.0 - degree if index < 0 else degree)
+                strength = (min(degrees) if rule.connective == "and" else max(degrees)) * rule.weight
+                index = rule.consequent[o]
+                if index == 0:
+                    continue
+                shape = skfuzzy_membership(output.terms[abs(index) - 1], x)
+                expected = np.fmax(expected, np.fmin(strength, 1.0 - shape if index < 0 else shape))
+            np.testing.assert_allclose(got, expected, atol=1e-6)
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mamdani_systems(), st.integers(0, 2**32 - 1))
+def test_outputs_lie_inside_their_ranges(system, seed):
+    rows = inputs_for(system, np.random.default_rng(seed), 20)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        outputs = system.evaluate(rows)
+    for o, variable in enumerate(system.outputs):
+        low, high = variable.range
+        assert np.all((outputs[:, o] >= low - 1e-9) & (outputs[:, o] <= high + 1e-9))
