@@ -260,12 +260,10 @@ def simulate(
     series = simulate_grasp(system, parse_numbers(cof, "--cof", GRASP_COFS), settings)
     summary = grasp_summary(series, settings)
     layouts = grasp_layouts(series, summary)
-    if fmt is OutputFormat.table or out is None and fmt in (OutputFormat.markdown, OutputFormat.latex):
-        emit(series, layouts, fmt, out)
-    else:
-        emit(series if fmt is OutputFormat.csv else {"series": series, "summary": summary}, layouts, fmt, out)
-        if out is not None:
-            print_table(layouts[0][1], layouts[0][0])
+    emit(series if fmt is OutputFormat.csv else {"series": series, "summary": summary}, layouts, fmt, out)
+    if out is not None:
+        title, table = layouts[0]
+        print_table(table, title)  # the per-CoF summary still reaches the terminal
 
 
 @app.command(name="compare")
@@ -499,7 +497,9 @@ def reproduce_command(
         report = reproduce(out, trials, svg, update)
     for entry in report.agreement:
         consoles.err.print(f"{entry['table']}: {entry['equal']}/{entry['cells']} cells equal", markup=False)
-    consoles.err.print(f"wrote {len(report.files)} files into {out}; read {out / 'report.md'}", markup=False)
+    for name in report.files:
+        consoles.err.print(f"wrote {out / name}", markup=False)
+    consoles.err.print(f"the report: {out / 'report.md'}", markup=False)
 
 
 class PlotKind(str, enum.Enum):

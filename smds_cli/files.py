@@ -8,6 +8,8 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
+import pandas as pd
+
 
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
@@ -29,3 +31,24 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
     with atomic_path(path) as temporary:
         temporary.write_text(text, encoding="utf-8", newline="\n")
     return Path(path)
+
+
+def read_csv_table(path: str | os.PathLike, error: type[Exception], text_columns: tuple[str, ...] = ()) -> pd.DataFrame:
+    """A user's CSV table ('#' comments, BOM and padding allowed; empty cells missing), or one
+    ``error`` line naming the file when it is absent or not a CSV. ``text_columns`` stay text."""
+    try:
+        table = pd.read_csv(
+            path,
+            comment="#",
+            skipinitialspace=True,
+            encoding="utf-8-sig",
+            dtype={name: str for name in text_columns},
+            keep_default_na=False,
+            na_values=[""],
+        )
+    except FileNotFoundError:
+        raise error(f"{path}: no such file") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as problem:
+        raise error(f"{path}: not a readable CSV table ({str(problem).splitlines()[0]})") from None
+    table.columns = [str(c).strip() for c in table.columns]
+    return table

@@ -9,17 +9,13 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.errors import InputDataError
+from smds_cli.files import read_csv_table
 from smds_cli.system import FuzzySystem
 
 
 def read_inputs(system: FuzzySystem, path: str | os.PathLike) -> pd.DataFrame:
     """The input columns of a CSV, checked: every system input present, every cell a number."""
-    try:
-        table = pd.read_csv(path, comment="#", skipinitialspace=True, encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise InputDataError(f"{path}: no such file") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as error:
-        raise InputDataError(f"{path}: not a readable CSV table ({str(error).splitlines()[0]})") from None
+    table = read_csv_table(path, InputDataError)
     names = [v.name for v in system.inputs]
     missing = [n for n in names if n not in table.columns]
     if missing:

@@ -8,32 +8,15 @@ this table and ``datasets/paper/human_optimum.csv`` holds the paper's.
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from smds_cli.errors import InputDataError
+from smds_cli.files import read_csv_table
 
 HUMAN_COLUMNS = ["weight_gf", "cof", "status", "n_trials", "n_used", "sm_gf", "sm_pct"]
 STATUSES = ("ok", "OL", "insufficient")
-
-
-def _read_csv(path: Path) -> pd.DataFrame:
-    try:
-        return pd.read_csv(
-            path,
-            comment="#",
-            skipinitialspace=True,
-            encoding="utf-8-sig",
-            dtype={"status": str},
-            keep_default_na=False,
-            na_values=[""],
-        )
-    except FileNotFoundError:
-        raise InputDataError(f"{path}: no such file") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as error:
-        raise InputDataError(f"{path}: not a readable CSV table ({str(error).splitlines()[0]})") from None
 
 
 def validate_human_table(table: pd.DataFrame, source: str = "human table") -> pd.DataFrame:
@@ -74,7 +57,7 @@ def validate_human_table(table: pd.DataFrame, source: str = "human table") -> pd
 
 def read_human_table(path: str | os.PathLike) -> pd.DataFrame:
     """Read and check a human optimum table (``optimum.csv`` or the paper's)."""
-    return validate_human_table(_read_csv(Path(path)), str(path))
+    return validate_human_table(read_csv_table(path, InputDataError, ("status",)), str(path))
 
 
 def usable_points(table: pd.DataFrame) -> pd.DataFrame:

@@ -29,9 +29,9 @@ def plot_memberships(variable: Variable, ax=None, points: int = 601):
         mu = term.membership(x)
         (line,) = ax.plot(x, mu, linewidth=1.8)
         core = x[mu >= mu.max() - 1e-12] if mu.max() > 0 else x[:1]
-        ax.annotate(
-            term.name, ((core[0] + core[-1]) / 2.0, 1.02), ha="center", va="bottom", fontsize=9, color=line.get_color()
-        )
+        inset = 0.03 * (high - low)  # keep labels of sets peaking at an end inside the axes
+        position = float(np.clip((core[0] + core[-1]) / 2.0, low + inset, high - inset))
+        ax.annotate(term.name, (position, 1.02), ha="center", va="bottom", fontsize=9, color=line.get_color())
     unit = f" ({variable.unit})" if variable.unit else ""
     ax.set_xlabel(f"{variable.name}{unit}")
     ax.set_ylabel("Degree of membership")

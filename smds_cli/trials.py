@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.errors import TrialSetError
+from smds_cli.files import read_csv_table
 
 MANIFEST_COLUMNS = ["trial_id", "subject", "weight_gf", "cof", "repetition", "file"]
 FORCE_CHANNELS = ("grip_thumb", "grip_index", "base")
@@ -50,21 +51,9 @@ def read_manifest(folder: str | os.PathLike) -> pd.DataFrame:
     path = folder / "trials.csv"
     if not folder.is_dir():
         raise TrialSetError(f"{folder}: not a folder (expected a trial set holding trials.csv)")
-    try:
-        manifest = pd.read_csv(
-            path,
-            comment="#",
-            skipinitialspace=True,
-            encoding="utf-8-sig",
-            dtype={"trial_id": str, "subject": str, "file": str, "weight_gf": str, "cof": str},
-            keep_default_na=False,
-            na_values=[""],
-        )
-    except FileNotFoundError:
-        raise TrialSetError(f"{path}: no such file (a trial set needs trials.csv)") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as error:
-        raise TrialSetError(f"{path}: not a readable CSV ({str(error).splitlines()[0]})") from None
-    manifest.columns = [c.strip() for c in manifest.columns]
+    if not path.is_file():
+        raise TrialSetError(f"{path}: no such file (a trial set needs trials.csv)")
+    manifest = read_csv_table(path, TrialSetError, ("trial_id", "subject", "file", "weight_gf", "cof"))
     missing = [c for c in MANIFEST_COLUMNS if c not in manifest.columns]
     if missing:
         raise TrialSetError(f"{path}: missing column(s) {', '.join(missing)} (expected {', '.join(MANIFEST_COLUMNS)})")
