@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.resources
 import os
 from pathlib import Path
 
@@ -15,14 +14,11 @@ PRESETS: dict[str, tuple[str, ...]] = {"paper": ("paper", "smds.json")}
 
 
 def datasets_dir() -> Path:
-    """The folder of shipped data: ``datasets/`` of the source tree, installed as smds_cli.data."""
-    try:
-        installed = Path(str(importlib.resources.files("smds_cli.data")))
-        if (installed / "paper").is_dir():
-            return installed
-    except ModuleNotFoundError:
-        pass
-    return Path(__file__).resolve().parent.parent / "datasets"
+    """The folder of shipped data: ``datasets/`` of the source tree (and of an editable
+    install), installed beside the package as ``smds_cli/data`` otherwise."""
+    package = Path(__file__).resolve().parent
+    installed = package / "data"
+    return installed if (installed / "paper").is_dir() else package.parent / "datasets"
 
 
 def dataset_path(*parts: str) -> Path:

@@ -8,6 +8,7 @@ import matplotlib
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import settings
 from hypothesis import strategies as st
 
 from smds_cli import load_fis
@@ -15,6 +16,9 @@ from smds_cli.loading import dataset_path
 from smds_cli.system import FuzzySystem, Rule, Term, Variable
 
 matplotlib.use("Agg")
+# No per-example deadline: CI machines vary in speed, and the laws tested do not depend on it.
+settings.register_profile("smds", deadline=None)
+settings.load_profile("smds")
 
 PAPER_WEIGHTS = [300, 500, 700, 900]
 PAPER_COFS = [0.75, 0.55, 0.28, 0.14, 0.07]
