@@ -18,8 +18,13 @@ def centroid(x: np.ndarray, mu: np.ndarray) -> np.ndarray:
 
 
 def bisector(x: np.ndarray, mu: np.ndarray) -> np.ndarray:
-    """The first sample at which the running sum of mu reaches half of its total."""
-    reached = np.cumsum(mu, axis=1) >= (mu.sum(axis=1) / 2.0)[:, None]
+    """The first sample at which the running sum of mu reaches half of its total.
+
+    The total is the running sum's last value, summed in order as MATLAB does: a pairwise sum
+    can differ in the last bit and flip the choice on a symmetric set.
+    """
+    running = np.cumsum(mu, axis=1)
+    reached = running >= (running[:, -1] / 2.0)[:, None]
     return x[np.argmax(reached, axis=1)]
 
 
