@@ -192,8 +192,9 @@ def compile_system(system: FuzzySystem) -> CompiledSystem:
 def _trapezoids(x: np.ndarray, params: np.ndarray) -> np.ndarray:
     """MATLAB trapmf for many terms at once: (terms, n) degrees of x (n,) in each term."""
     a, b, c, d, rise, fall = (p[:, None] for p in params)
-    left = np.where(x >= b, 1.0, np.where(x < a, 0.0, (x - a) / rise))
-    right = np.where(x <= c, 1.0, np.where(x > d, 0.0, (d - x) / fall))
+    with np.errstate(over="ignore", invalid="ignore"):  # only the branches np.where discards overflow
+        left = np.where(x >= b, 1.0, np.where(x < a, 0.0, (x - a) / rise))
+        right = np.where(x <= c, 1.0, np.where(x > d, 0.0, (d - x) / fall))
     return np.minimum(left, right)
 
 
