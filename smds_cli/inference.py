@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from smds_cli.clipped_centroid import ClipTables, build_clip_tables, clipped_centroid
 from smds_cli.defuzzify import defuzzify
 from smds_cli.errors import InputDataError, InputRangeWarning, NoRuleFiredWarning
 from smds_cli.membership import membership
@@ -59,6 +60,7 @@ class OutputPlan:
     group_span: np.ndarray  # (groups, 2) first and past-last sample point where table > 0
     sugeno_terms: np.ndarray  # (rules, inputs + 1) linear coefficients, Sugeno only
     midpoint: float
+    clip: ClipTables | None = None  # min-max-centroid systems: see smds_cli.clipped_centroid
 
     @property
     def spans(self) -> list[tuple[int, int]]:
@@ -73,6 +75,8 @@ class CompiledSystem:
     trapezoid_rows: tuple[np.ndarray, ...]  # per input: rows of those terms in the term matrix
     other_terms: tuple[tuple[int, int, str, tuple[float, ...]], ...]  # (input, row, shape, params)
     n_terms: int
+    negated: bool  # some rule has a NOT literal
+    antecedent_lists: tuple[tuple[int, ...], ...]  # antecedent_rows as Python ints, per rule
     term_offsets: tuple[int, ...]  # first row of each input's terms, and the total
     antecedent_rows: np.ndarray  # (rules, inputs) rows of the literal matrix
     and_rules: np.ndarray  # (rules,) bool
@@ -146,7 +150,11 @@ def _output_plan(system: FuzzySystem, output: int) -> OutputPlan:
     for g, row in enumerate(table):
         reached = np.flatnonzero(row > 0)
         span[g] = (reached[0], reached[-1] + 1) if reached.size else (0, 0)
-    return OutputPlan(sample_x, group_rules, table, span, sugeno_terms, (low + high) / 2.0)
+    clip = None
+    min_max_centroid = (system.implication, system.aggregation, system.defuzzification) == ("min", "max", "centroid")
+    if system.type == "mamdani" and min_max_centroid and len(group_rules) <= 63:
+        clip = build_clip_tables(table, sample_x)
+    return OutputPlan(sample_x, group_rules, table, span, sugeno_terms, (low + high) / 2.0, clip)
 
 
 def compile_system(system: FuzzySystem) -> CompiledSystem:
@@ -179,6 +187,8 @@ def compile_system(system: FuzzySystem) -> CompiledSystem:
         trapezoid_rows=tuple(trapezoid_rows),
         other_terms=tuple(other_terms),
         n_terms=n_terms,
+        negated=bool(((antecedent_rows >= n_terms) & (antecedent_rows < 2 * n_terms)).any()),
+        antecedent_lists=tuple(tuple(r) for r in antecedent_rows.tolist()),
         term_offsets=tuple(int(o) for o in offsets),
         antecedent_rows=antecedent_rows,
         and_rules=np.array([rule.connective == "and" for rule in system.rules], dtype=bool),
@@ -208,7 +218,8 @@ def _literal_matrix(compiled: CompiledSystem, inputs_t: np.ndarray) -> np.ndarra
             literals[rows] = _trapezoids(inputs_t[i], params)
     for i, row, shape, params in compiled.other_terms:
         literals[row] = membership(shape, inputs_t[i], params)
-    np.subtract(1.0, literals[:k], out=literals[k : 2 * k])
+    if compiled.negated:  # complements only when some rule says NOT
+        np.subtract(1.0, literals[:k], out=literals[k : 2 * k])
     literals[2 * k] = 1.0
     literals[2 * k + 1] = 0.0
     return literals
@@ -224,10 +235,12 @@ def _fire(
         return strengths
     and_rules = compiled.and_rules
     if and_rules.all() and rows.shape[1] > 1:
+        # Rule by rule into ``out``: a call per rule costs less than copying gathered rows.
         combine = np.minimum if system.and_method == "min" else np.multiply
-        combine(literals[rows[:, 0]], literals[rows[:, 1]], out=strengths)
-        for i in range(2, rows.shape[1]):
-            combine(strengths, literals[rows[:, i]], out=strengths)
+        for r, literal_rows in enumerate(compiled.antecedent_lists):
+            combine(literals[literal_rows[0]], literals[literal_rows[1]], out=strengths[r])
+            for row in literal_rows[2:]:
+                combine(strengths[r], literals[row], out=strengths[r])
     elif and_rules.all():
         strengths[...] = literals[rows[:, 0]]
     else:
@@ -313,6 +326,14 @@ def _mamdani_output(system: FuzzySystem, plan: OutputPlan, firing: np.ndarray) -
     if not plan.group_rules:
         return result
     strengths = _set_strengths(plan, firing)
+    if plan.clip is not None:
+        codes = _group_codes(strengths > 0)
+        order = np.argsort(codes, kind="stable")
+        sorted_codes = codes[order]
+        starts = np.flatnonzero(np.r_[True, sorted_codes[1:] != sorted_codes[:-1]])
+        stops = np.r_[starts[1:], n]
+        bounds = [(int(a), int(b), int(sorted_codes[a])) for a, b in zip(starts, stops) if sorted_codes[a] != 0]
+        return clipped_centroid(plan.clip, strengths, order, bounds)
     for groups, cases in _patterns(strengths > 0):
         members = np.flatnonzero(groups)
         low = plan.group_span[members, 0].min()
