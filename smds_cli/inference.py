@@ -297,21 +297,23 @@ def _set_strengths(plan: OutputPlan, firing: np.ndarray) -> np.ndarray:
     return strengths
 
 
-def _patterns(active: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Cases grouped by which implied sets are active: (active sets, case indices) pairs."""
-    n_groups, n = active.shape
-    if n_groups > 63:
-        return [(np.ones(n_groups, bool), np.flatnonzero(active.any(axis=0)))]
+def pattern_runs(active: np.ndarray) -> tuple[np.ndarray, list[tuple[int, int, int]]]:
+    """Cases sorted by which implied sets are active (at most 63 sets): the sorting order and
+    (start, stop, code) of each run of equal codes, code 0 (nothing active) left out."""
     codes = _group_codes(active)
     order = np.argsort(codes, kind="stable")  # a radix sort for 16-bit codes
     sorted_codes = codes[order]
     starts = np.flatnonzero(np.r_[True, sorted_codes[1:] != sorted_codes[:-1]])
-    bounds = np.r_[starts, n]
-    return [
-        (active[:, order[start]], order[start:stop])
-        for start, stop in zip(bounds[:-1], bounds[1:])
-        if sorted_codes[start] != 0
-    ]
+    stops = np.r_[starts[1:], codes.size]
+    return order, [(int(a), int(b), int(sorted_codes[a])) for a, b in zip(starts, stops) if sorted_codes[a] != 0]
+
+
+def _patterns(active: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Cases grouped by which implied sets are active: (active sets, case indices) pairs."""
+    if active.shape[0] > 63:
+        return [(np.ones(active.shape[0], bool), np.flatnonzero(active.any(axis=0)))]
+    order, runs = pattern_runs(active)
+    return [(active[:, order[start]], order[start:stop]) for start, stop, _ in runs]
 
 
 def _mamdani_output(system: FuzzySystem, plan: OutputPlan, firing: np.ndarray) -> np.ndarray:
@@ -327,13 +329,7 @@ def _mamdani_output(system: FuzzySystem, plan: OutputPlan, firing: np.ndarray) -
         return result
     strengths = _set_strengths(plan, firing)
     if plan.clip is not None:
-        codes = _group_codes(strengths > 0)
-        order = np.argsort(codes, kind="stable")
-        sorted_codes = codes[order]
-        starts = np.flatnonzero(np.r_[True, sorted_codes[1:] != sorted_codes[:-1]])
-        stops = np.r_[starts[1:], n]
-        bounds = [(int(a), int(b), int(sorted_codes[a])) for a, b in zip(starts, stops) if sorted_codes[a] != 0]
-        return clipped_centroid(plan.clip, strengths, order, bounds)
+        return clipped_centroid(plan.clip, strengths, *pattern_runs(strengths > 0))
     for groups, cases in _patterns(strengths > 0):
         members = np.flatnonzero(groups)
         low = plan.group_span[members, 0].min()

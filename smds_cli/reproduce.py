@@ -5,143 +5,31 @@ per-table agreement and every discrepancy explained, the figures, ``report.md`` 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from smds_cli.analysis import Analysis, analyse_trial_set, write_analysis
 from smds_cli.comparison import compare, table9_layout
 from smds_cli.describe import rule_grid, term_ranges
 from smds_cli.design import DesignSettings, build_fis
-from smds_cli.files import atomic_path, write_text_atomic
+from smds_cli.files import write_text_atomic
 from smds_cli.human_table import read_human_table
 from smds_cli.liftoff import detect_liftoff
 from smds_cli.loading import dataset_path, load_fis, save_fis
-from smds_cli.margins import lowest_weighted_average, round_half_away
+from smds_cli.margins import lowest_weighted_average
+from smds_cli.report import Report, add_section, agree, markdown, save_figure, write_csv
 from smds_cli.simulation import GRASP_COFS, simulate_grasp, simulate_lift
-from smds_cli.tables import display, grid, to_csv, to_json, to_markdown
+from smds_cli.tables import display, grid, to_json, to_markdown
 from smds_cli.trials import read_log
-
-# Why a computed cell may differ from the printed one: (table, weight_gf, cof) -> explanation.
-KNOWN = {
-    (
-        "Table 4",
-        300.0,
-        0.14,
-    ): "Table 4 does not follow from Table 3 by eq. 7 here: 2 x 0.14 x 111 / 300 = 10.4 %, printed 11.",
-    (
-        "Table 4",
-        500.0,
-        0.14,
-    ): "Table 4 does not follow from Table 3 by eq. 7 here: 2 x 0.14 x 190 / 500 = 10.6 %, printed 10.",
-    (
-        "Table 4",
-        300.0,
-        0.07,
-    ): "Table 4 does not follow from Table 3 by eq. 7 here: 2 x 0.07 x 174 / 300 = 8.1 %, printed 9.",
-    (
-        "Table 4",
-        300.0,
-        0.75,
-    ): "eq. 7 on the margin 33 gf gives 16.5 %, which rounds to 17; the paper's unrounded margin was "
-    "evidently a little below 33 (printed 16).",
-    ("Table 7", 900.0, 0.75): "MATLAB-exact evaluation gives 125.91 gf; the paper prints 125.",
-    (
-        "Table 8",
-        300.0,
-        0.75,
-    ): "the paper computed Sm% from the rounded Sm: 2 x 0.75 x 35 / 300 = 17.5 -> 18; unrounded 17.28 -> 17.",
-    (
-        "Table 9",
-        900.0,
-        0.75,
-    ): "Table 9's SMDS rows repeat Tables 7 and 8, so the Table 7 cell at 900 gf / 0.75 differs here too.",
-    ("Table 9 Sm%", 300.0, 0.75): "Table 9's SMDS rows repeat Table 8: the rounded-Sm cell at 300 gf / 0.75.",
-}
-
-
-@dataclass
-class Report:
-    """What reproduce found: per-table agreement, discrepancies, and the files it wrote."""
-
-    agreement: list[dict] = field(default_factory=list)
-    discrepancies: list[dict] = field(default_factory=list)
-    figures: dict[str, float] = field(default_factory=dict)
-    files: list[str] = field(default_factory=list)
-    sections: list[str] = field(default_factory=list)
-
-
-def _agree(
-    report: Report,
-    table: str,
-    computed: np.ndarray,
-    published: np.ndarray,
-    keys: list[tuple],
-    tolerance: float = 0.0,
-    note: str = "",
-) -> dict:
-    """Count cells equal after rounding (or within ``tolerance``) and record each that is not."""
-    computed, published = np.asarray(computed, float), np.asarray(published, float)
-    difference = np.abs(round_half_away(computed) - published)
-    equal = difference <= tolerance
-    for key, value, printed, ok in zip(keys, computed, published, equal):
-        if not ok:
-            cell = f"{display(key[0])} gf / {display(key[1], 2)}" if key[0] != 0.21 else f"t = {display(key[1], 1)} s"
-            report.discrepancies.append(
-                {
-                    "table": table,
-                    "cell": cell,
-                    "computed": float(value),
-                    "published": float(printed),
-                    "explanation": KNOWN.get((table, *map(float, key)), "not explained"),
-                }
-            )
-    entry = {
-        "table": table,
-        "cells": int(equal.size),
-        "equal": int(equal.sum()),
-        "largest_difference": float(np.max(np.abs(computed - published))) if equal.size else 0.0,
-        "note": note,
-    }
-    report.agreement.append(entry)
-    return entry
-
-
-def _write_csv(out: Path, name: str, table: pd.DataFrame, report: Report) -> None:
-    with atomic_path(out / name) as temporary:
-        temporary.write_text(to_csv(table), encoding="utf-8")
-    report.files.append(name)
-
-
-def _save_figure(ax, out: Path, name: str, report: Report, svg: bool) -> None:
-    figure = ax.figure
-    for suffix in ("png", "svg") if svg else ("png",):
-        with atomic_path(out / "figures" / f"{name}.{suffix}") as temporary:
-            figure.savefig(
-                temporary, format=suffix, dpi=110, metadata={"Software": None} if suffix == "png" else {"Date": None}
-            )
-        report.files.append(f"figures/{name}.{suffix}")
-
-
-def _section(report: Report, title: str, entry: dict | None, *parts: str) -> None:
-    lines = [f"## {title}", ""]
-    if entry is not None:
-        lines += [
-            f"Agreement: {entry['equal']} of {entry['cells']} cells equal after rounding; largest difference "
-            f"{entry['largest_difference']:.2f}." + (f" {entry['note']}" if entry["note"] else ""),
-            "",
-        ]
-    report.sections.append("\n".join(lines + [p.rstrip() + "\n" for p in parts]))
 
 
 def _tables_1_2(report: Report, out: Path) -> None:
     margins = pd.read_csv(dataset_path("paper", "table1_margins.csv"), comment="#")
     optimum = lowest_weighted_average(margins["sm_gf"].to_numpy())
     table2 = pd.DataFrame({"sm_gf": optimum.values_gf, "w": optimum.weights})
-    _write_csv(out, "table2_lowest14.csv", table2, report)
-    entry = _agree(
+    write_csv(out, "table2_lowest14.csv", table2, report)
+    entry = agree(
         report,
         "Table 2",
         [optimum.average_gf],
@@ -155,7 +43,7 @@ def _tables_1_2(report: Report, out: Path) -> None:
         {"Sm (gf)": [display(v) for v in optimum.values_gf], "w": [display(v) for v in optimum.weights]}
     ).T
     shown.columns = [str(c + 1) for c in shown.columns]
-    _section(
+    add_section(
         report,
         "Tables 1 and 2: the lowest-14 weighted average",
         entry,
@@ -174,7 +62,7 @@ def _tables_3_4(report: Report, out: Path, trials: Path, progress) -> Analysis:
     status_equal = int((merged["status"] == merged["status_paper"]).sum())
     ok = merged[(merged["status"] == "ok") & (merged["status_paper"] == "ok")]
     keys = list(zip(ok["weight_gf"], ok["cof"]))
-    entry3 = _agree(
+    entry3 = agree(
         report,
         "Table 3",
         ok["sm_gf"],
@@ -184,7 +72,7 @@ def _tables_3_4(report: Report, out: Path, trials: Path, progress) -> Analysis:
     )
     from smds_cli.margins import safety_margin_pct
 
-    entry4 = _agree(
+    entry4 = agree(
         report,
         "Table 4",
         safety_margin_pct(ok["sm_gf"], ok["weight_gf"], ok["cof"]),
@@ -196,7 +84,7 @@ def _tables_3_4(report: Report, out: Path, trials: Path, progress) -> Analysis:
         "The demo trial set is synthetic: its margins were planted from Tables 1 and 3 "
         "(datasets/demo/README.md), so Table 3's agreement checks the analysis, not the people."
     )
-    _section(
+    add_section(
         report,
         "Tables 3 and 4: optimum margins from the trial logs",
         entry3,
@@ -206,7 +94,7 @@ def _tables_3_4(report: Report, out: Path, trials: Path, progress) -> Analysis:
         "Published:",
         to_markdown(grid(human, "sm_gf", status="status")),
     )
-    _section(
+    add_section(
         report,
         "Table 4 (Sm%)",
         entry4,
@@ -240,7 +128,7 @@ def _table_5(report: Report, system) -> None:
     entry = {"table": "Table 5", "cells": len(published), "equal": int(equal), "largest_difference": 0.0, "note": ""}
     report.agreement.append(entry)
     listing = "\n".join(f"- {v.name}: " + "; ".join(term_ranges(v)) for v in system.inputs + system.outputs)
-    _section(
+    add_section(
         report,
         "The paper's SMDS: membership functions (Figures 7-9) and rules (Table 5)",
         entry,
@@ -251,13 +139,13 @@ def _table_5(report: Report, system) -> None:
 
 def _table_6(report: Report, out: Path, system) -> pd.DataFrame:
     series = simulate_grasp(system, GRASP_COFS)
-    _write_csv(out, "closed_loop.csv", series, report)
+    write_csv(out, "closed_loop.csv", series, report)
     published = pd.read_csv(dataset_path("paper", "table6_closed_loop.csv"), comment="#")
     first = series[series["cof"] == 0.21].iloc[: len(published)]
     keys = [(0.21, t) for t in published["time_s"].iloc[1:]]
-    sm = _agree(report, "Table 6 Sm_s", first["sm_gf"].iloc[1:], published["sm_gf"].iloc[1:], keys)
-    pct = _agree(report, "Table 6 Sm%", first["sm_pct"].iloc[1:], published["sm_pct"].iloc[1:], keys)
-    ft = _agree(
+    sm = agree(report, "Table 6 Sm_s", first["sm_gf"].iloc[1:], published["sm_gf"].iloc[1:], keys)
+    pct = agree(report, "Table 6 Sm%", first["sm_pct"].iloc[1:], published["sm_pct"].iloc[1:], keys)
+    ft = agree(
         report,
         "Table 6 Ft_s",
         first["ft_gf"].iloc[1:],
@@ -266,7 +154,7 @@ def _table_6(report: Report, out: Path, system) -> pd.DataFrame:
         tolerance=2.0,
         note="Forces are compared within 2 gf.",
     )
-    fn = _agree(
+    fn = agree(
         report,
         "Table 6 Fn_s",
         first["fn_gf"],
@@ -294,7 +182,7 @@ def _table_6(report: Report, out: Path, system) -> pd.DataFrame:
     )
     report.figures["closed_loop_cof_0.21_steps"] = int(steps)
     report.figures["closed_loop_lowest_sm_pct"] = float(series["sm_pct"].min())
-    _section(
+    add_section(
         report,
         "Table 6 and Figures 12-13: the closed loop",
         None,
@@ -308,13 +196,13 @@ def _table_6(report: Report, out: Path, system) -> pd.DataFrame:
 
 def _tables_7_8(report: Report, out: Path, system) -> None:
     lift = simulate_lift(system)
-    _write_csv(out, "table7_8_lift.csv", lift, report)
+    write_csv(out, "table7_8_lift.csv", lift, report)
     published = pd.read_csv(dataset_path("paper", "table7_8_lift.csv"), comment="#")
     merged = lift.merge(published, on=["weight_gf", "cof"], suffixes=("", "_paper"))
     keys = list(zip(merged["weight_gf"], merged["cof"]))
-    e7 = _agree(report, "Table 7", merged["sm_gf"], merged["sm_gf_paper"], keys)
-    e8 = _agree(report, "Table 8", merged["sm_pct"], merged["sm_pct_paper"], keys)
-    _section(
+    e7 = agree(report, "Table 7", merged["sm_gf"], merged["sm_gf_paper"], keys)
+    e8 = agree(report, "Table 8", merged["sm_pct"], merged["sm_pct_paper"], keys)
+    add_section(
         report,
         "Table 7: Sm of the lifting derivation",
         e7,
@@ -323,7 +211,7 @@ def _tables_7_8(report: Report, out: Path, system) -> None:
         "Published:",
         to_markdown(grid(published, "sm_gf")),
     )
-    _section(
+    add_section(
         report,
         "Table 8: Sm% of the lifting derivation",
         e8,
@@ -336,13 +224,13 @@ def _tables_7_8(report: Report, out: Path, system) -> None:
 
 def _table_9(report: Report, out: Path, system, human: pd.DataFrame):
     result = compare(system, human)
-    _write_csv(out, "table9_comparison.csv", result.points, report)
+    write_csv(out, "table9_comparison.csv", result.points, report)
     published = pd.read_csv(dataset_path("paper", "table9_comparison.csv"), comment="#")
     keys = list(zip(published["weight_gf"], published["cof"]))
-    e_sm = _agree(
+    e_sm = agree(
         report, "Table 9", result.points["smds_sm_gf"], published["smds_sm_gf"], keys, note="SMDS row, Sm (gf)."
     )
-    e_pct = _agree(
+    e_pct = agree(
         report, "Table 9 Sm%", result.points["smds_sm_pct"], published["smds_sm_pct"], keys, note="SMDS row, Sm%."
     )
     report.figures.update({f"paper_smds_{k}": v for k, v in result.figures.items()})
@@ -353,7 +241,7 @@ def _table_9(report: Report, out: Path, system, human: pd.DataFrame):
         f"{figures['human_sm_pct_min']:.0f}-{figures['human_sm_pct_max']:.0f} %, SMDS "
         f"{figures['smds_sm_pct_min']:.1f}-{figures['smds_sm_pct_max']:.1f} % (the paper: 9-20 % and 8-21 %)."
     )
-    _section(
+    add_section(
         report,
         "Table 9 and Figures 15-16: human against SMDS",
         e_sm,
@@ -397,7 +285,7 @@ def _design(report: Report, out: Path, human: pd.DataFrame, paper) -> None:
             }
         ]
     )
-    _section(
+    add_section(
         report,
         "smds build-fis on the human table, beside the paper's SMDS",
         None,
@@ -414,31 +302,31 @@ def _figures(
     from smds_cli import plotting
 
     for number, variable in zip((7, 8, 9), system.inputs + system.outputs):
-        _save_figure(
+        save_figure(
             plotting.plot_memberships(variable),
             out,
             f"fig{number:02d}_{variable.name.lower()}_memberships",
             report,
             svg,
         )
-    _save_figure(plotting.plot_control_surface(system), out, "fig10_control_surface", report, svg)
-    _save_figure(
+    save_figure(plotting.plot_control_surface(system), out, "fig10_control_surface", report, svg)
+    save_figure(
         plotting.plot_control_surface(system, style="heatmap"), out, "fig10_control_surface_heatmap", report, svg
     )
-    _save_figure(plotting.plot_closed_loop(series, "sm_gf"), out, "fig12_closed_loop_sm", report, svg)
-    _save_figure(plotting.plot_closed_loop(series, "sm_pct"), out, "fig13_closed_loop_sm_pct", report, svg)
-    _save_figure(plotting.plot_comparison(comparison.points, "sm_gf"), out, "fig15_comparison_sm", report, svg)
-    _save_figure(plotting.plot_comparison(comparison.points, "sm_pct"), out, "fig16_comparison_sm_pct", report, svg)
+    save_figure(plotting.plot_closed_loop(series, "sm_gf"), out, "fig12_closed_loop_sm", report, svg)
+    save_figure(plotting.plot_closed_loop(series, "sm_pct"), out, "fig13_closed_loop_sm_pct", report, svg)
+    save_figure(plotting.plot_comparison(comparison.points, "sm_gf"), out, "fig15_comparison_sm", report, svg)
+    save_figure(plotting.plot_comparison(comparison.points, "sm_pct"), out, "fig16_comparison_sm_pct", report, svg)
     point = analysis.trials[(analysis.trials["weight_gf"] == 300) & (analysis.trials["cof"] == 0.55)]
     first = point.iloc[0]
     log = read_log(trials / first["file"])
     ax = plotting.plot_trial(
         log, detect_liftoff(log.time_s, log.base_gf), title=f"Trial {first['trial_id']} (synthetic)"
     )
-    _save_figure(ax, out, "trial_liftoff", report, svg)
+    save_figure(ax, out, "trial_liftoff", report, svg)
     margins = pd.read_csv(dataset_path("paper", "table1_margins.csv"), comment="#")["sm_gf"].to_numpy()
     ax = plotting.plot_margin_distribution(margins, title="Table 1: the 70 margins at 300 gf, mu_s 0.55")
-    _save_figure(ax, out, "table1_margins", report, svg)
+    save_figure(ax, out, "table1_margins", report, svg)
     report.sections.append(
         "## Figures\n\n"
         + "\n".join(
@@ -455,26 +343,6 @@ def _figures(
         )
         + "\n"
     )
-
-
-def _markdown(report: Report) -> str:
-    header = [
-        "# Islek & Ozdemir, reproduced by smds",
-        "",
-        "Every table of the paper computed from the shipped data (`smds reproduce`), beside the published numbers.",
-        "",
-        "| table | cells equal after rounding | largest difference |",
-        "|---|---|---|",
-    ]
-    header += [
-        f"| {a['table']} | {a['equal']} / {a['cells']} | {a['largest_difference']:.2f} |" for a in report.agreement
-    ]
-    header += ["", "## Discrepancies", ""]
-    header += [
-        f"- {d['table']}, {d['cell']}: computed {d['computed']:.2f}, published {d['published']:g}. {d['explanation']}"
-        for d in report.discrepancies
-    ] or ["- none"]
-    return "\n".join(header) + "\n\n" + "\n".join(report.sections)
 
 
 def reproduce(
@@ -500,6 +368,6 @@ def reproduce(
     _figures(report, out, paper, series, comparison, analysis, trials, svg)
     data = {"agreement": report.agreement, "discrepancies": report.discrepancies, "figures": report.figures}
     write_text_atomic(out / "report.json", to_json(data))
-    write_text_atomic(out / "report.md", _markdown(report))
+    write_text_atomic(out / "report.md", markdown(report))
     report.files += ["report.json", "report.md"]
     return report
