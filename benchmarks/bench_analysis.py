@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from smds_cli.analysis import analyse_trial_set
+from smds_cli.analysis import analyse_trial_set, default_jobs
 from smds_cli.synth import SynthSettings, synthesize
 
 
@@ -38,11 +38,16 @@ def main() -> None:
         start = time.perf_counter()
         result = analyse_trial_set(folder)
         analysis = time.perf_counter() - start
+        start = time.perf_counter()
+        analyse_trial_set(folder, jobs=1)
+        serial = time.perf_counter() - start
     counts = result.trials["status"].value_counts().to_dict()
     print(f"{len(files)} logs at {args.rate_hz:g} Hz, {megabytes:.1f} MB of CSV (generated in {generated:.1f} s)")
     print(f"plain pandas.read_csv of every log: {plain:6.2f} s  ({megabytes / plain:6.1f} MB/s)")
-    print(f"smds analysis of the trial set:     {analysis:6.2f} s  ({megabytes / analysis:6.1f} MB/s)")
-    print(f"analysis / plain read: {analysis / plain:.2f}; trials by status: {counts}")
+    jobs = default_jobs(len(files))
+    print(f"smds analysis, {jobs} process(es):    {analysis:6.2f} s  ({megabytes / analysis:6.1f} MB/s)")
+    print(f"smds analysis, one process:         {serial:6.2f} s  ({megabytes / serial:6.1f} MB/s)")
+    print(f"analysis / plain read: {analysis / plain:.2f} ({serial / plain:.2f} in one process); by status: {counts}")
 
 
 if __name__ == "__main__":

@@ -9,6 +9,9 @@ saturated trial is ``OL`` (over the limit), as in Tables 3 and 4.
 
 from __future__ import annotations
 
+import concurrent.futures
+import multiprocessing
+import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,6 +27,9 @@ from smds_cli.liftoff import baseline_mask, detect_liftoff, value_at_liftoff
 from smds_cli.margins import lowest_weighted_average, safety_margin_gf, safety_margin_pct
 from smds_cli.tables import display, grid
 from smds_cli.trials import TrialLog, TrialRejected, read_log, read_manifest
+
+PARALLEL_FROM = 200  # trials; below this, worker processes cost more than they save
+PARALLEL_BATCH = 50  # trials a worker takes at a time
 
 GripChoice = Literal["thumb", "index", "mean", "min"]
 WeightSource = Literal["nominal", "measured"]
@@ -158,7 +164,7 @@ def analyse_log(log: TrialLog, weight_gf: float, cof: float, options: AnalysisOp
     }
 
 
-def _trial_row(folder: Path, row: pd.Series, options: AnalysisOptions) -> dict:
+def _trial_row(folder: Path, row: dict, options: AnalysisOptions) -> dict:
     try:
         return analyse_log(read_log(folder / row["file"]), row["weight_gf"], row["cof"], options)
     except TrialRejected as rejected:
@@ -220,17 +226,53 @@ def subject_figures(trials: pd.DataFrame) -> pd.DataFrame:
     ]
 
 
+def _trial_rows(folder: Path, rows: list[dict], options: AnalysisOptions) -> list[dict]:
+    return [_trial_row(folder, row, options) for row in rows]
+
+
+def _analyse_rows(folder: Path, rows: list[dict], options: AnalysisOptions, jobs: int,
+                  progress: Callable[[int, int], None] | None) -> list[dict]:
+    """Every trial's result, in manifest order; with ``jobs`` > 1 in forked worker processes,
+    each reading and analysing its own batch of logs (the work is independent per trial)."""
+    batches = [rows[start : start + PARALLEL_BATCH] for start in range(0, len(rows), PARALLEL_BATCH)]
+    results: list[dict] = []
+    if jobs > 1:
+        context = multiprocessing.get_context("fork")
+        with concurrent.futures.ProcessPoolExecutor(max_workers=jobs, mp_context=context) as pool:
+            for batch in pool.map(_trial_rows, [folder] * len(batches), batches, [options] * len(batches)):
+                results += batch
+                if progress is not None:
+                    progress(len(results), len(rows))
+        return results
+    for batch in batches:
+        results += _trial_rows(folder, batch, options)
+        if progress is not None:
+            progress(len(results), len(rows))
+    return results
+
+
+def default_jobs(n_trials: int) -> int:
+    """Worker processes for a trial set: one per core (at most 4) for large sets where fork exists."""
+    if n_trials < PARALLEL_FROM or "fork" not in multiprocessing.get_all_start_methods():
+        return 1
+    return max(1, min(4, os.cpu_count() or 1))
+
+
 def analyse_trial_set(
-    folder: str | Path, options: AnalysisOptions = AnalysisOptions(), progress: Callable[[int, int], None] | None = None
+    folder: str | Path,
+    options: AnalysisOptions = AnalysisOptions(),
+    progress: Callable[[int, int], None] | None = None,
+    jobs: int | None = None,
 ) -> Analysis:
-    """Analyse every trial of a trial set; rejected trials keep their row with status and reason."""
+    """Analyse every trial of a trial set; rejected trials keep their row with status and reason.
+
+    ``jobs`` worker processes share the logs (default: :func:`default_jobs`); the result does
+    not depend on how many.
+    """
     folder = Path(folder)
     manifest = read_manifest(folder)
-    results = []
-    for done, (_, row) in enumerate(manifest.iterrows(), start=1):
-        results.append(_trial_row(folder, row, options))
-        if progress is not None:
-            progress(done, len(manifest))
+    rows = manifest.to_dict(orient="records")
+    results = _analyse_rows(folder, rows, options, default_jobs(len(rows)) if jobs is None else jobs, progress)
     computed = pd.DataFrame(results, index=manifest.index)
     trials = manifest.copy()
     for column in TRIAL_COLUMNS:

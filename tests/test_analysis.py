@@ -50,6 +50,19 @@ def test_tables_3_match_the_paper_on_the_demo(demo):
     assert (round_half_away(ok["sm_gf"].to_numpy()) == ok["sm_gf_paper"].to_numpy()).all()
 
 
+def test_worker_processes_give_the_same_tables(tmp_path):
+    source = dataset_path("demo")
+    manifest = pd.read_csv(source / "trials.csv", comment="#")
+    subset = manifest[manifest["weight_gf"] == 300].head(120)
+    for file in subset["file"]:
+        (tmp_path / file).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(source / file, tmp_path / file)
+    subset.to_csv(tmp_path / "trials.csv", index=False)
+    serial, parallel = analyse_trial_set(tmp_path, jobs=1), analyse_trial_set(tmp_path, jobs=2)
+    pd.testing.assert_frame_equal(serial.trials, parallel.trials)
+    pd.testing.assert_frame_equal(serial.optimum, parallel.optimum)
+
+
 def test_output_columns(demo, tmp_path):
     for column in (
         "trial_id",
