@@ -25,14 +25,13 @@ import numpy as np
 from smds_cli.clipped_centroid import ClipTables, build_clip_tables, clipped_centroid
 from smds_cli.defuzzify import defuzzify
 from smds_cli.errors import InputDataError, InputRangeWarning, NoRuleFiredWarning
-from smds_cli.membership import membership
+from smds_cli.membership import TRAPEZOID_SHAPES, membership, trapezoid_rows, trapezoids
 from smds_cli.system import FuzzySystem
 
 if TYPE_CHECKING:
     from smds_cli.single_case import ScalarPlan
 
 CHUNK_ROWS = 16384  # rows per pass: small enough that the term matrix stays in cache
-_TRAPEZOIDS = ("trimf", "trapmf")
 
 
 @dataclass(frozen=True)
@@ -93,30 +92,6 @@ class CompiledSystem:
         return scalar_plan(self)
 
 
-def _trapezoid_rows(variable_terms, offset):
-    """Rows and (4, terms) parameters of a variable's trimf/trapmf terms, shoulders normalised.
-
-    trimf [a, b, c] is trapmf [a, b, b, c]; an infinite foot makes its whole flank 1, which
-    the evaluator gets by moving the shoulder to the same infinity; an equal pair (a == b,
-    c == d) gets a denominator of 1 that is never used, so no NaN can arise.
-    """
-    rows, params = [], []
-    for index, term in enumerate(variable_terms):
-        if term.shape in _TRAPEZOIDS:
-            a, b, c, d = (
-                term.params
-                if term.shape == "trapmf"
-                else (term.params[0], term.params[1], term.params[1], term.params[2])
-            )
-            if a == -np.inf:
-                b = -np.inf
-            if d == np.inf:
-                c = np.inf
-            rows.append(offset + index)
-            params.append((a, b, c, d, b - a if b != a else 1.0, d - c if d != c else 1.0))
-    return np.array(rows, dtype=np.intp), np.array(params, dtype=float).reshape(-1, 6).T.copy()
-
-
 def _output_plan(system: FuzzySystem, output: int) -> OutputPlan:
     variable = system.outputs[output]
     low, high = variable.range
@@ -161,15 +136,15 @@ def compile_system(system: FuzzySystem) -> CompiledSystem:
     """Turn a system's records into the arrays :func:`evaluate` uses."""
     offsets = np.cumsum([0] + [len(v.terms) for v in system.inputs])
     n_terms = int(offsets[-1])
-    trapezoid_rows, trapezoid_params, other_terms = [], [], []
+    rows_per_input, params_per_input, other_terms = [], [], []
     for i, variable in enumerate(system.inputs):
-        rows, params = _trapezoid_rows(variable.terms, offsets[i])
-        trapezoid_rows.append(rows)
-        trapezoid_params.append(params)
+        rows, params = trapezoid_rows(variable.terms, offsets[i])
+        rows_per_input.append(rows)
+        params_per_input.append(params)
         other_terms += [
             (i, int(offsets[i] + k), t.shape, t.params)
             for k, t in enumerate(variable.terms)
-            if t.shape not in _TRAPEZOIDS
+            if t.shape not in TRAPEZOID_SHAPES
         ]
     # Literal matrix rows: degrees, then complements (NOT), then a row of ones and one of zeros
     # (don't care is 1 under AND and 0 under OR, as in MATLAB).
@@ -183,8 +158,8 @@ def compile_system(system: FuzzySystem) -> CompiledSystem:
             else:
                 antecedent_rows[r, i] = 2 * n_terms + (0 if rule.connective == "and" else 1)
     return CompiledSystem(
-        trapezoid_params=tuple(trapezoid_params),
-        trapezoid_rows=tuple(trapezoid_rows),
+        trapezoid_params=tuple(params_per_input),
+        trapezoid_rows=tuple(rows_per_input),
         other_terms=tuple(other_terms),
         n_terms=n_terms,
         negated=bool(((antecedent_rows >= n_terms) & (antecedent_rows < 2 * n_terms)).any()),
@@ -199,15 +174,6 @@ def compile_system(system: FuzzySystem) -> CompiledSystem:
     )
 
 
-def _trapezoids(x: np.ndarray, params: np.ndarray) -> np.ndarray:
-    """MATLAB trapmf for many terms at once: (terms, n) degrees of x (n,) in each term."""
-    a, b, c, d, rise, fall = (p[:, None] for p in params)
-    with np.errstate(over="ignore", invalid="ignore"):  # only the branches np.where discards overflow
-        left = np.where(x >= b, 1.0, np.where(x < a, 0.0, (x - a) / rise))
-        right = np.where(x <= c, 1.0, np.where(x > d, 0.0, (d - x) / fall))
-    return np.minimum(left, right)
-
-
 def _literal_matrix(compiled: CompiledSystem, inputs_t: np.ndarray) -> np.ndarray:
     """(2 * terms + 2, n): every input term's degree, its complement, ones and zeros."""
     n = inputs_t.shape[1]
@@ -215,7 +181,7 @@ def _literal_matrix(compiled: CompiledSystem, inputs_t: np.ndarray) -> np.ndarra
     literals = np.empty((2 * k + 2, n))
     for i, (rows, params) in enumerate(zip(compiled.trapezoid_rows, compiled.trapezoid_params)):
         if rows.size:
-            literals[rows] = _trapezoids(inputs_t[i], params)
+            literals[rows] = trapezoids(inputs_t[i], params)
     for i, row, shape, params in compiled.other_terms:
         literals[row] = membership(shape, inputs_t[i], params)
     if compiled.negated:  # complements only when some rule says NOT
@@ -372,7 +338,7 @@ def _check_inputs(system: FuzzySystem, inputs: np.ndarray) -> np.ndarray:
     return array
 
 
-def _warn(system: FuzzySystem, out_of_range: np.ndarray, no_rule_fired: np.ndarray, inputs: np.ndarray) -> None:
+def warn_flags(system: FuzzySystem, out_of_range: np.ndarray, no_rule_fired: np.ndarray, inputs: np.ndarray) -> None:
     for i in np.flatnonzero(out_of_range.any(axis=0)):
         variable = system.inputs[i]
         bad = inputs[out_of_range[:, i], i]
@@ -411,27 +377,6 @@ def _evaluate_arrays(system: FuzzySystem, array: np.ndarray, keep_firing: bool) 
     return outputs, firing_all
 
 
-def _evaluate_single(system: FuzzySystem, array: np.ndarray, warn: bool, keep_firing: bool) -> Evaluation:
-    """One input row on Python floats (see :mod:`smds_cli.single_case`), same results."""
-    from smds_cli.single_case import evaluate_one
-
-    row = array[0].tolist()
-    values, firing = evaluate_one(system, row)
-    plans = system.compiled.plans
-    no_rule_fired = [value != value for value in values]  # NaN marks "no rule fired"
-    values = [plan.midpoint if empty else value for value, empty, plan in zip(values, no_rule_fired, plans)]
-    out_of_range = [not low <= x <= high for x, (low, high) in zip(row, system.compiled.scalar.input_ranges)]
-    evaluation = Evaluation(
-        np.array([values]),
-        np.array([firing]) if keep_firing else np.empty((1, 0)),
-        np.array([no_rule_fired]),
-        np.array([out_of_range]),
-    )
-    if warn and (any(no_rule_fired) or any(out_of_range)):
-        _warn(system, evaluation.out_of_range, evaluation.no_rule_fired, array)
-    return evaluation
-
-
 def evaluate(system: FuzzySystem, inputs: np.ndarray, *, warn: bool = True, keep_firing: bool = True) -> Evaluation:
     """Evaluate a system on inputs (n, number of inputs), as MATLAB's evalfis.
 
@@ -445,7 +390,9 @@ def evaluate(system: FuzzySystem, inputs: np.ndarray, *, warn: bool = True, keep
     """
     array = _check_inputs(system, inputs)
     if array.shape[0] == 1:
-        return _evaluate_single(system, array, warn, keep_firing)
+        from smds_cli.single_case import evaluate_single
+
+        return evaluate_single(system, array, warn, keep_firing)
     outputs, firing = _evaluate_arrays(system, array, keep_firing)
     no_rule_fired = np.isnan(outputs)
     if no_rule_fired.any():
@@ -454,7 +401,7 @@ def evaluate(system: FuzzySystem, inputs: np.ndarray, *, warn: bool = True, keep
     ranges = system.compiled.input_ranges
     out_of_range = (array < ranges[:, 0]) | (array > ranges[:, 1])
     if warn and (no_rule_fired.any() or out_of_range.any()):
-        _warn(system, out_of_range, no_rule_fired, array)
+        warn_flags(system, out_of_range, no_rule_fired, array)
     strengths = firing.T if firing is not None else np.empty((array.shape[0], 0))
     return Evaluation(outputs, strengths, no_rule_fired, out_of_range)
 

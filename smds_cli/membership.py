@@ -31,6 +31,7 @@ Shape = Literal[
 ]
 SHAPES: tuple[str, ...] = get_args(Shape)
 SUGENO_SHAPES = ("constant", "linear")
+TRAPEZOID_SHAPES = ("trimf", "trapmf")
 
 PARAMETER_COUNT: dict[str, int] = {
     "trimf": 3,
@@ -195,3 +196,36 @@ def parameter_problems(shape: str, params: Sequence[float], n_inputs: int = 0) -
     if finite_needed and not np.isfinite(values).all():
         problems.append(f"{shape} parameters must be finite, but got {list(params)}")
     return problems
+
+
+def trapezoid_rows(variable_terms, offset: int) -> tuple[np.ndarray, np.ndarray]:
+    """Rows and (6, terms) parameters (a, b, c, d, rise, fall) of trimf/trapmf terms, shoulders normalised.
+
+    trimf [a, b, c] is trapmf [a, b, b, c]; an infinite foot makes its whole flank 1, which
+    the evaluator gets by moving the shoulder to the same infinity; an equal pair (a == b,
+    c == d) gets a denominator of 1 that is never used, so no NaN can arise.
+    """
+    rows, params = [], []
+    for index, term in enumerate(variable_terms):
+        if term.shape in TRAPEZOID_SHAPES:
+            a, b, c, d = (
+                term.params
+                if term.shape == "trapmf"
+                else (term.params[0], term.params[1], term.params[1], term.params[2])
+            )
+            if a == -np.inf:
+                b = -np.inf
+            if d == np.inf:
+                c = np.inf
+            rows.append(offset + index)
+            params.append((a, b, c, d, b - a if b != a else 1.0, d - c if d != c else 1.0))
+    return np.array(rows, dtype=np.intp), np.array(params, dtype=float).reshape(-1, 6).T.copy()
+
+
+def trapezoids(x: np.ndarray, params: np.ndarray) -> np.ndarray:
+    """MATLAB trapmf for many terms at once: (terms, n) degrees of x (n,) in each term."""
+    a, b, c, d, rise, fall = (p[:, None] for p in params)
+    with np.errstate(over="ignore", invalid="ignore"):  # only the branches np.where discards overflow
+        left = np.where(x >= b, 1.0, np.where(x < a, 0.0, (x - a) / rise))
+        right = np.where(x <= c, 1.0, np.where(x > d, 0.0, (d - x) / fall))
+    return np.minimum(left, right)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from smds_cli.defuzzify import defuzzify
-from smds_cli.inference import CompiledSystem, OutputPlan
+from smds_cli.inference import CompiledSystem, Evaluation, OutputPlan, warn_flags
 from smds_cli.membership import membership
 from smds_cli.system import FuzzySystem
 
@@ -188,3 +188,22 @@ def evaluate_one(system: FuzzySystem, row: list[float]) -> tuple[list[float], li
     else:
         outputs = [_sugeno(system, output_plan, firing, row) for output_plan in compiled.plans]
     return outputs, firing
+
+
+def evaluate_single(system: FuzzySystem, array: np.ndarray, warn: bool, keep_firing: bool) -> Evaluation:
+    """One input row on Python floats (see :mod:`smds_cli.single_case`), same results."""
+    row = array[0].tolist()
+    values, firing = evaluate_one(system, row)
+    plans = system.compiled.plans
+    no_rule_fired = [value != value for value in values]  # NaN marks "no rule fired"
+    values = [plan.midpoint if empty else value for value, empty, plan in zip(values, no_rule_fired, plans)]
+    out_of_range = [not low <= x <= high for x, (low, high) in zip(row, system.compiled.scalar.input_ranges)]
+    evaluation = Evaluation(
+        np.array([values]),
+        np.array([firing]) if keep_firing else np.empty((1, 0)),
+        np.array([no_rule_fired]),
+        np.array([out_of_range]),
+    )
+    if warn and (any(no_rule_fired) or any(out_of_range)):
+        warn_flags(system, evaluation.out_of_range, evaluation.no_rule_fired, array)
+    return evaluation

@@ -101,3 +101,16 @@ def test_parameter_problems_collects_reasons():
 def test_unknown_shape_is_an_error():
     with pytest.raises(SystemDefinitionError, match="expected a membership function"):
         membership("wiggle", np.zeros(1), (1,))
+
+
+@given(
+    st.lists(terms(shapes=("trimf", "trapmf")), min_size=1, max_size=6),
+    st.lists(st.floats(-50, 60, allow_nan=False), min_size=1, max_size=30),
+)
+def test_many_trapezoids_at_once_equal_one_at_a_time(term_list, xs):
+    from smds_cli.membership import trapezoid_rows, trapezoids
+
+    x = np.array(xs)
+    rows, params = trapezoid_rows(term_list, 0)
+    assert rows.tolist() == list(range(len(term_list)))
+    np.testing.assert_array_equal(trapezoids(x, params), np.array([t.membership(x) for t in term_list]))
