@@ -1,31 +1,37 @@
 """The ``smds`` command line: each command parses its options, calls one library function and
-renders the result. This is the only module that imports typer or rich."""
+renders the result. This is the only module that imports typer; with cli_output.py (what is
+shown) it is the CLI layer, the only place rich is used."""
 
 from __future__ import annotations
 
-import contextlib
-import enum
 import functools
-import sys
 import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated
 
-import pandas as pd
 import typer
-from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-from rich.table import Table
 
 from smds_cli import __version__
 from smds_cli.analysis import AnalysisOptions, analyse_trial_set, analysis_layouts, write_analysis
+from smds_cli.cli_output import (
+    GripChoice,
+    OlPolicy,
+    OutputFormat,
+    PlotKind,
+    SimulationMode,
+    WeightSource,
+    consoles,
+    emit,
+    parse_numbers,
+    print_table,
+    progress_bar,
+)
 from smds_cli.comparison import compare, comparison_layouts
 from smds_cli.describe import rule_grid, rules_table, summary_lines, variables_table
 from smds_cli.design import DesignSettings, build_fis, design_layouts
 from smds_cli.errors import InputDataError, SmdsError
 from smds_cli.figures import draw
-from smds_cli.files import write_text_atomic
 from smds_cli.fis_eval import evaluate_table
 from smds_cli.human_table import read_human_table
 from smds_cli.loading import dataset_path, load_fis, save_fis
@@ -42,7 +48,7 @@ from smds_cli.simulation import (
     simulate_lift,
 )
 from smds_cli.synth import SynthSettings, synthesize
-from smds_cli.tables import displayed, render, to_csv, to_json
+from smds_cli.tables import displayed
 
 app = typer.Typer(
     name="smds",
@@ -59,52 +65,6 @@ fis_app = typer.Typer(
     rich_markup_mode=None,
 )
 app.add_typer(fis_app, name="fis")
-
-
-class _Consoles:
-    """Consoles made when used, so that they write to the sys.stdout / sys.stderr of the moment;
-    tables piped to a file get a wide page instead of being cut to 80 columns."""
-
-    @property
-    def out(self) -> Console:
-        return Console(highlight=False, width=None if sys.stdout.isatty() else 160)
-
-    @property
-    def err(self) -> Console:
-        return Console(stderr=True, highlight=False, soft_wrap=True)
-
-
-consoles = _Consoles()
-
-
-class OutputFormat(str, enum.Enum):
-    table = "table"
-    csv = "csv"
-    json = "json"
-    markdown = "markdown"
-    latex = "latex"
-
-
-class GripChoice(str, enum.Enum):
-    thumb = "thumb"
-    index = "index"
-    mean = "mean"
-    min = "min"
-
-
-class WeightSource(str, enum.Enum):
-    nominal = "nominal"
-    measured = "measured"
-
-
-class OlPolicy(str, enum.Enum):
-    any = "any"
-    exclude = "exclude"
-
-
-class SimulationMode(str, enum.Enum):
-    lift = "lift"
-    grasp = "grasp"
 
 
 FisOption = Annotated[str, typer.Option("--fis", help="Fuzzy system: a preset name (paper) or a .json/.fis file.")]
@@ -138,77 +98,6 @@ def handle_errors(command: Callable) -> Callable:
                     consoles.err.print(f"warning: {message}", markup=False)
 
     return wrapper
-
-
-def parse_numbers(text: str | None, option: str, default: tuple[float, ...]) -> tuple[float, ...]:
-    """A comma-separated list of numbers from an option, or the default."""
-    if text is None:
-        return default
-    values = []
-    for token in text.replace(";", ",").split(","):
-        token = token.strip()
-        try:
-            values.append(float(token))
-        except ValueError:
-            raise InputDataError(f"{option}: expected comma-separated numbers, but got {token!r}") from None
-    return tuple(values)
-
-
-def print_table(table: pd.DataFrame, title: str | None = None) -> None:
-    """A displayed (string) table on the terminal."""
-    shown = Table(title=title, title_justify="left", show_lines=False)
-    for column in table.columns:
-        shown.add_column(
-            str(column), justify="left" if table[column].dtype == object and column == table.columns[0] else "right"
-        )
-    for row in table.itertuples(index=False):
-        shown.add_row(*[str(v) for v in row])
-    consoles.out.print(shown)
-
-
-def emit(
-    tidy: pd.DataFrame | dict, layouts: list[tuple[str, pd.DataFrame]], fmt: OutputFormat, out: Path | None
-) -> None:
-    """Write the machine table (csv/json) or the people layouts (table/markdown/latex)."""
-    if fmt is OutputFormat.table:
-        if out is not None:
-            text = "\n".join(render(layout, "markdown", title, layout) for title, layout in layouts)
-            write_text_atomic(out, text)
-            consoles.err.print(f"wrote {out}")
-            return
-        for title, layout in layouts:
-            print_table(layout, title)
-        return
-    if fmt is OutputFormat.csv:
-        text = to_csv(tidy if isinstance(tidy, pd.DataFrame) else next(iter(tidy.values())))
-    elif fmt is OutputFormat.json:
-        text = to_json(tidy)
-    else:
-        text = "\n".join(render(layout, fmt.value, title, layout) for title, layout in layouts)
-    if out is None:
-        sys.stdout.write(text)
-    else:
-        write_text_atomic(out, text)
-        consoles.err.print(f"wrote {out}")
-
-
-@contextlib.contextmanager
-def progress_bar(description: str):
-    """A rich progress bar on stderr; yields a callback(done, total) for the library."""
-    with Progress(
-        TextColumn("{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        console=consoles.err,
-        transient=True,
-    ) as progress:
-        task = progress.add_task(description, total=None)
-
-        def update(done: int, total: int) -> None:
-            progress.update(task, completed=done, total=total)
-
-        yield update
 
 
 def version_callback(value: bool) -> None:
@@ -500,16 +389,6 @@ def reproduce_command(
     for name in report.files:
         consoles.err.print(f"wrote {out / name}", markup=False)
     consoles.err.print(f"the report: {out / 'report.md'}", markup=False)
-
-
-class PlotKind(str, enum.Enum):
-    memberships = "memberships"
-    surface = "surface"
-    heatmap = "heatmap"
-    loop = "loop"
-    comparison = "comparison"
-    trial = "trial"
-    margins = "margins"
 
 
 @app.command()

@@ -39,14 +39,16 @@ def test_every_command_has_help_with_an_example(command):
     assert "Example:" in result.stdout
 
 
-def test_only_the_cli_imports_typer_or_rich():
+def test_only_the_cli_layer_imports_typer_or_rich():
     for path in PACKAGE.glob("*.py"):
-        if path.name == "cli.py":
-            continue
         tree = ast.parse(path.read_text())
         names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
         names += [n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module]
-        assert not [n for n in names if n.split(".")[0] in ("typer", "rich")], path.name
+        roots = {n.split(".")[0] for n in names}
+        if path.name != "cli.py":
+            assert "typer" not in roots, path.name
+        if path.name not in ("cli.py", "cli_output.py"):
+            assert "rich" not in roots, path.name
 
 
 def test_simulate_lift_prints_tables_7_and_8():
