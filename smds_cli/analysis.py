@@ -20,12 +20,12 @@ from typing import Literal
 import numpy as np
 import pandas as pd
 
-from smds_cli.errors import TrialSetError
+from smds_cli.errors import TrialSetError, check_settings
 from smds_cli.files import atomic_path
 from smds_cli.human_table import HUMAN_COLUMNS
 from smds_cli.liftoff import baseline_mask, detect_liftoff, value_at_liftoff
 from smds_cli.margins import lowest_weighted_average, safety_margin_gf, safety_margin_pct
-from smds_cli.tables import display, grid
+from smds_cli.tables import display, grid, to_csv
 from smds_cli.trials import TrialLog, TrialRejected, read_log, read_manifest
 
 PARALLEL_FROM = 200  # trials; below this, worker processes cost more than they save
@@ -71,11 +71,8 @@ class AnalysisOptions:
     weight_tolerance: float = 0.05
 
     def __post_init__(self) -> None:
-        for name in ("baseline_s", "hold_s", "limit_gf", "resolution_gf", "weight_tolerance"):
-            if not getattr(self, name) > 0:
-                raise TrialSetError(f"{name} must be positive, but got {getattr(self, name)}")
-        if self.lowest < 1:
-            raise TrialSetError(f"lowest must be at least 1, but got {self.lowest}")
+        positive = ("baseline_s", "hold_s", "limit_gf", "resolution_gf", "weight_tolerance")
+        check_settings(self, TrialSetError, positive, {"lowest": 1})
 
 
 @dataclass(frozen=True)
@@ -289,8 +286,6 @@ def analyse_trial_set(
 
 def write_analysis(analysis: Analysis, out_dir: str | Path) -> list[Path]:
     """Write trials.csv, optimum.csv and subjects.csv into ``out_dir``, each atomically."""
-    from smds_cli.tables import to_csv
-
     out_dir = Path(out_dir)
     written = []
     for name, table in (

@@ -9,15 +9,17 @@ import contextlib
 import enum
 import sys
 from pathlib import Path
+from typing import Literal, get_args
 
 import pandas as pd
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
+from smds_cli import analysis, figures
 from smds_cli.errors import InputDataError
 from smds_cli.files import write_text_atomic
-from smds_cli.tables import render, to_csv, to_json
+from smds_cli.tables import Format, render, to_csv, to_json
 
 
 class _Consoles:
@@ -36,44 +38,18 @@ class _Consoles:
 consoles = _Consoles()
 
 
-class OutputFormat(str, enum.Enum):
-    table = "table"
-    csv = "csv"
-    json = "json"
-    markdown = "markdown"
-    latex = "latex"
+def choices(name: str, literal) -> type[enum.Enum]:
+    """A str Enum (what typer shows as choices) of a library ``Literal``'s values, so the two
+    cannot drift apart."""
+    return enum.Enum(name, {value: value for value in get_args(literal)}, type=str)
 
 
-class GripChoice(str, enum.Enum):
-    thumb = "thumb"
-    index = "index"
-    mean = "mean"
-    min = "min"
-
-
-class WeightSource(str, enum.Enum):
-    nominal = "nominal"
-    measured = "measured"
-
-
-class OlPolicy(str, enum.Enum):
-    any = "any"
-    exclude = "exclude"
-
-
-class SimulationMode(str, enum.Enum):
-    lift = "lift"
-    grasp = "grasp"
-
-
-class PlotKind(str, enum.Enum):
-    memberships = "memberships"
-    surface = "surface"
-    heatmap = "heatmap"
-    loop = "loop"
-    comparison = "comparison"
-    trial = "trial"
-    margins = "margins"
+OutputFormat = choices("OutputFormat", Format)
+GripChoice = choices("GripChoice", analysis.GripChoice)
+WeightSource = choices("WeightSource", analysis.WeightSource)
+OlPolicy = choices("OlPolicy", analysis.OlPolicy)
+SimulationMode = choices("SimulationMode", Literal["lift", "grasp"])
+PlotKind = choices("PlotKind", figures.PlotKind)
 
 
 def parse_numbers(text: str | None, option: str, default: tuple[float, ...]) -> tuple[float, ...]:

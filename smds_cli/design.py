@@ -30,7 +30,7 @@ import pandas as pd
 from scipy.optimize import lsq_linear, minimize
 
 from smds_cli.comparison import error_figures
-from smds_cli.errors import DesignError
+from smds_cli.errors import DesignError, check_settings
 from smds_cli.human_table import usable_points
 from smds_cli.margins import safety_margin_pct, slip_grip_force_gf
 from smds_cli.partitions import characteristic_points, optimal_clusters, partition, strictly_increasing
@@ -57,11 +57,7 @@ class DesignSettings:
     max_evaluations: int = 600
 
     def __post_init__(self) -> None:
-        for name in ("ft_sets", "fn_sets", "sm_sets"):
-            if getattr(self, name) < 3:
-                raise DesignError(f"{name} must be at least 3, but got {getattr(self, name)}")
-        if not self.grip_limit_gf > 0:
-            raise DesignError(f"grip_limit_gf must be positive, but got {self.grip_limit_gf}")
+        check_settings(self, DesignError, ("grip_limit_gf",), {"ft_sets": 3, "fn_sets": 3, "sm_sets": 3})
 
 
 @dataclass(frozen=True)

@@ -37,3 +37,17 @@ class NoRuleFiredWarning(SmdsWarning):
 
 class InputRangeWarning(SmdsWarning):
     """An input lies outside its variable's declared range; it was evaluated as it is."""
+
+
+def check_settings(record: object, error: type[SmdsError], positive: tuple[str, ...] = (),
+                   at_least: dict[str, int] | None = None) -> None:
+    """Raise ``error`` naming the first setting of ``record`` that is not positive, or is below
+    its minimum; used by the settings records' ``__post_init__``."""
+    for name in positive:
+        value = getattr(record, name)
+        if not value > 0:
+            raise error(f"{name} must be positive, but got {value}")
+    for name, minimum in (at_least or {}).items():
+        value = getattr(record, name)
+        if value < minimum:
+            raise error(f"{name} must be at least {minimum}, but got {value}")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Literal, get_args
 
 import numpy as np
 import pandas as pd
@@ -17,6 +18,8 @@ from smds_cli.liftoff import detect_liftoff
 from smds_cli.loading import dataset_path, load_fis
 from smds_cli.simulation import GRASP_COLUMNS, simulate_grasp
 from smds_cli.trials import read_log, read_manifest
+
+PlotKind = Literal["memberships", "surface", "heatmap", "loop", "comparison", "trial", "margins"]
 
 
 def save(ax, path: Path) -> Path:
@@ -70,6 +73,8 @@ def draw(
 ) -> list[Path]:
     """Draw ``kind`` and write it to ``out``; memberships of every variable go to one file each."""
     out = Path(out)
+    if kind not in get_args(PlotKind):
+        raise InputDataError(f"expected a plot kind in {', '.join(get_args(PlotKind))}, but got {kind!r}")
     if quantity not in ("sm_gf", "sm_pct"):
         raise InputDataError(f"--quantity: expected sm_gf or sm_pct, but got {quantity!r}")
     if kind == "memberships":

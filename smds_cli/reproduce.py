@@ -17,7 +17,7 @@ from smds_cli.files import write_text_atomic
 from smds_cli.human_table import read_human_table
 from smds_cli.liftoff import detect_liftoff
 from smds_cli.loading import dataset_path, load_fis, save_fis
-from smds_cli.margins import lowest_weighted_average
+from smds_cli.margins import lowest_weighted_average, safety_margin_pct
 from smds_cli.report import Report, add_section, agree, markdown, save_figure, write_csv
 from smds_cli.simulation import GRASP_COFS, simulate_grasp, simulate_lift
 from smds_cli.tables import display, grid, to_json, to_markdown
@@ -70,8 +70,6 @@ def _tables_3_4(report: Report, out: Path, trials: Path, progress) -> Analysis:
         keys,
         note=f"OL marked at the same points: {status_equal} of {len(merged)}.",
     )
-    from smds_cli.margins import safety_margin_pct
-
     entry4 = agree(
         report,
         "Table 4",

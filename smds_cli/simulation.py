@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from smds_cli.errors import InputDataError, InputRangeWarning
+from smds_cli.errors import InputDataError, InputRangeWarning, check_settings
 from smds_cli.inference import evaluate
 from smds_cli.margins import safety_margin_pct, slip_grip_force_gf, tangential_force_gf
 from smds_cli.system import FuzzySystem
@@ -87,11 +87,8 @@ class GraspSettings:
     max_steps: int = 1000
 
     def __post_init__(self) -> None:
-        for name in ("initial_grip_gf", "step_s", "grip_limit_gf", "weight_limit_gf"):
-            if not getattr(self, name) > 0:
-                raise InputDataError(f"{name} must be positive, but got {getattr(self, name)}")
-        if self.max_steps < 1:
-            raise InputDataError(f"max_steps must be at least 1, but got {self.max_steps}")
+        positive = ("initial_grip_gf", "step_s", "grip_limit_gf", "weight_limit_gf")
+        check_settings(self, InputDataError, positive, {"max_steps": 1})
 
 
 def simulate_grasp(

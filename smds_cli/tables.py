@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
 from typing import Literal, get_args
 
 import numpy as np
@@ -155,8 +154,3 @@ def render(table: pd.DataFrame, fmt: str, title: str | None = None, layout: pd.D
     if fmt == "latex":
         return to_latex(shown, title)
     raise ValueError(f"render: expected one of csv, json, markdown, latex, but got {fmt!r}")
-
-
-def sequence_text(values: Sequence[float]) -> str:
-    """A list of numbers as '300, 500, 700'."""
-    return ", ".join(display(v, 2) if not float(v).is_integer() else display(v) for v in values)
