@@ -18,15 +18,23 @@ def _terminate(signum, frame) -> None:
     raise SystemExit(TERMINATED_EXIT)
 
 
+def _interrupt(signum, frame) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the first Ctrl-C counts; more change nothing
+    raise KeyboardInterrupt
+
+
 def main() -> None:
     """Run the command line with the arguments of this process."""
     signal.signal(signal.SIGTERM, _terminate)
+    signal.signal(signal.SIGINT, _interrupt)
     try:
         from smds_cli.cli import app
-    except KeyboardInterrupt:
+
+        app(prog_name="smds")  # a command's own Ctrl-C is one line there (cli.app.handle_errors)
+    except KeyboardInterrupt:  # while the libraries load, or typer builds the command line
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
         sys.stderr.write("smds: interrupted while starting\n")
         sys.exit(INTERRUPTED_EXIT)
-    app(prog_name="smds")
 
 
 if __name__ == "__main__":

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pandas as pd
+
 from smds_cli.errors import SmdsError
 
 
@@ -21,3 +23,8 @@ def dataset_path(*parts: str) -> Path:
     if not path.exists():
         raise SmdsError(f"shipped data file {'/'.join(parts)} is missing from {datasets_dir()}")
     return path
+
+
+def table1_margins() -> pd.DataFrame:
+    """Table 1: the 70 margins at 300 gf / 0.55 (columns ``subject, repetition, sm_gf``)."""
+    return pd.read_csv(dataset_path("paper", "table1_margins.csv"), comment="#")

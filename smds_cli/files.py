@@ -47,13 +47,24 @@ def _remove_stale(folder: Path, name: str) -> None:
 
 
 def _check_not_input(target: Path, protected: Iterable[Path]) -> None:
-    for source in protected:
-        source = Path(source)
-        same = target.resolve() == source.resolve()
+    """Refuse a target that is an input, or an existing file inside an input folder."""
+    resolved = target.resolve()
+    for source in map(Path, protected):
+        same = resolved == source.resolve()
         if not same and target.exists() and source.exists():
             same = os.path.samefile(target, source)
         if same:
             raise OutputError(f"{target}: this is an input of the command; choose another output")
+        if source.is_dir() and target.exists() and source.resolve() in resolved.parents:
+            raise OutputError(f"{target}: would overwrite a file of the input folder {source}; choose another output")
+
+
+def _check_not_inside_inputs(folder: Path, protected: Iterable[Path]) -> None:
+    """Refuse an output folder that is, or lies inside, an input folder (known before any work)."""
+    resolved = folder.resolve()
+    for source in map(Path, protected):
+        if source.is_dir() and (resolved == source.resolve() or source.resolve() in resolved.parents):
+            raise OutputError(f"{folder}: is the input folder {source} or inside it; choose another output")
 
 
 def _prepare_folder(folder: Path) -> None:
@@ -126,9 +137,13 @@ def output_folder(path: str | os.PathLike, protected: Iterable[Path] = ()) -> It
     """Yield a hidden staging folder beside the folder ``path``; when the block succeeds, move
     every file written into it to the same place under ``path`` together (files already in
     ``path`` that the command does not write are left alone). ``protected`` paths (the command's
-    inputs) are never overwritten, and ``path`` may not be one of them."""
+    inputs) are never overwritten, and ``path`` may not be one of them nor lie inside an input
+    folder: both are checked on entry, before the command's work."""
     target = Path(path)
     _check_not_input(target, protected)
+    _check_not_inside_inputs(target, protected)
+    if target.exists() and not target.is_dir():
+        raise OutputError(f"{target}: expected a folder for the outputs, but it is a file")
     _prepare_folder(target.parent)
     _remove_stale(target.parent, target.name)
     try:
@@ -161,6 +176,17 @@ def csv_text(table: pd.DataFrame) -> str:
 def write_csv_atomic(path: str | os.PathLike, table: pd.DataFrame) -> Path:
     """Write a table as :func:`csv_text` to ``path`` atomically and return the path."""
     return write_text_atomic(path, csv_text(table))
+
+
+def check_output_folder(path: str | os.PathLike, protected: Iterable[Path] = ()) -> Path:
+    """The checks :func:`output_folder` makes on entry, for a command that writes its folder
+    only after long work: not a file, not an input, not inside an input folder."""
+    target = Path(path)
+    _check_not_input(target, protected)
+    _check_not_inside_inputs(target, protected)
+    if target.exists() and not target.is_dir():
+        raise OutputError(f"{target}: expected a folder for the outputs, but it is a file")
+    return target
 
 
 def check_regular_file(path: str | os.PathLike, error: type[SmdsError], what: str = "file") -> Path:

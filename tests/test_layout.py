@@ -21,6 +21,7 @@ LAYERS = {
     "smds_cli.errors": ("base", 0),
     "smds_cli.files": ("base", 0),
     "smds_cli.datasets": ("base", 0),
+    "smds_cli.workers": ("base", 0),
     "smds_cli.fuzzy": ("fuzzy", 1),
     "smds_cli": ("api", 1.5),  # the package itself re-exports the engine's entry points
     "smds_cli.trials": ("trials", 2),
@@ -73,10 +74,12 @@ GRAPH = {name: {m for m in imported_modules(path) if m in MODULES} - {name} for 
 
 
 def layer_of(module: str) -> tuple[str, float]:
+    """The (group, layer) of a module: its own entry, or its package's (the package ``smds_cli``
+    itself counts only for its ``__init__``: a new top-level module must be given a layer)."""
     for prefix in sorted(LAYERS, key=len, reverse=True):
-        if module == prefix or module.startswith(prefix + "."):
+        if module == prefix or (prefix != "smds_cli" and module.startswith(prefix + ".")):
             return LAYERS[prefix]
-    raise AssertionError(f"{module} belongs to no layer: add its package to LAYERS")
+    raise AssertionError(f"{module} belongs to no layer: add it to LAYERS")
 
 
 def test_no_import_cycles():

@@ -19,6 +19,7 @@ from smds_cli.cli.console import (
     progress_bar,
 )
 from smds_cli.errors import InputDataError
+from smds_cli.files import check_output_folder
 from smds_cli.paper.layouts import analysis_layouts
 from smds_cli.trials import optimum
 from smds_cli.trials.analysis import Analysis, AnalysisOptions, analyse_trial_set, write_analysis
@@ -40,20 +41,17 @@ KeepOption = Annotated[
 ]
 
 
-def _report(result: Analysis, out: Path) -> None:
-    """Rejected trials one per line (the first 20), then each kind of warning once, on stderr."""
+def _report(result: Analysis, out: Path | None) -> None:
+    """Rejected trials one per line (the first 20), then each kind of trial warning once, on
+    stderr; ``out`` is where trials.csv was written (None: nowhere, so none is pointed at)."""
+    where = f" (all in {out / 'trials.csv'})" if out is not None else ""
     rejected = result.rejected
     for row in rejected.head(SHOWN).itertuples(index=False):
         consoles.err.print(f"rejected {row.trial_id}: {row.status}: {row.reason}", markup=False)
     if len(rejected) > SHOWN:
-        consoles.err.print(
-            f"... and {len(rejected) - SHOWN} more rejected trials (see {out / 'trials.csv'})", markup=False
-        )
+        consoles.err.print(f"... and {len(rejected) - SHOWN} more rejected trials{where}", markup=False)
     for row in result.warnings.itertuples(index=False):
-        consoles.err.print(
-            f"warning: {row.trials} trial(s), first {row.first}: {row.example} (all in {out / 'trials.csv'})",
-            markup=False,
-        )
+        consoles.err.print(f"warning: {row.trials} trial(s), first {row.first}: {row.example}{where}", markup=False)
 
 
 EstimatorChoice = choices("EstimatorChoice", optimum.Estimator)
@@ -65,7 +63,7 @@ BootstrapOption = Annotated[
     int,
     typer.Option(help="Resample the subjects this many times (e.g. 1000) for each optimum's 95 % interval; 0: off."),
 ]
-SeedOption = Annotated[int, typer.Option(help="Seed of the bootstrap resamples.")]
+SeedOption = Annotated[int, typer.Option(min=0, help="Seed of the bootstrap resamples.")]
 
 
 TrialSetArgument = Annotated[
@@ -137,20 +135,22 @@ def analyze(
         bootstrap=bootstrap,
         seed=seed,
     )
+    check_output_folder(out, [trial_set])  # before reading a log, not after
     with progress_bar("reading logs") as update:
         result = analyse_trial_set(trial_set, options, update)
-    _report(result, out)
     if strict and not result.rejected.empty:  # before writing: --strict leaves no output behind
+        _report(result, None)
         raise InputDataError(f"{len(result.rejected)} trial(s) rejected and --strict given; nothing written")
     for path in write_analysis(result, out, trial_set):
         consoles.err.print(f"wrote {path}", markup=False)
+    _report(result, out)
     emit(result.optimum, analysis_layouts(result), fmt, None)
 
 
 @handle_errors
 def synth(
     out: Annotated[Path, typer.Argument(metavar="OUT", help="Folder to write the synthetic trial set into.")],
-    seed: Annotated[int, typer.Option(help="Random seed: the same seed gives the same files.")] = 1,
+    seed: Annotated[int, typer.Option(min=0, help="Random seed: the same seed gives the same files.")] = 1,
     rate_hz: Annotated[float, typer.Option(help="Sampling rate of the logs.")] = 1000.0,
     noise_gf: Annotated[float, typer.Option(help="Standard deviation of the sensor noise on every channel.")] = 0.5,
     max_offset_gf: Annotated[float, typer.Option(help="Per-channel offsets are drawn from +- this.")] = 10.0,

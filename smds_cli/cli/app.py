@@ -4,6 +4,7 @@ library errors become ``error: ...`` on stderr with exit code 1."""
 from __future__ import annotations
 
 import functools
+import signal
 import warnings
 from collections.abc import Callable
 from pathlib import Path
@@ -75,6 +76,7 @@ def handle_errors(command: Callable) -> Callable:
                 consoles.err.print(f"error: {where}{error.strerror or error}", markup=False)
                 raise typer.Exit(1) from None
             except KeyboardInterrupt:
+                signal.signal(signal.SIGINT, signal.SIG_IGN)  # we are leaving: a second Ctrl-C changes nothing
                 consoles.err.print(INTERRUPTED, markup=False)
                 raise typer.Exit(INTERRUPTED_EXIT) from None
             finally:

@@ -8,11 +8,11 @@ from typing import Annotated
 import typer
 
 from smds_cli.cli.app import FormatOption, OutOption, handle_errors
-from smds_cli.cli.console import OutputFormat, consoles, emit, print_table, progress_bar
+from smds_cli.cli.console import OutputFormat, consoles, emit, inputs, print_table, progress_bar
 from smds_cli.control.benchmark import DEFAULT_EPISODES, run_benchmark
 from smds_cli.control.controllers import DEFAULT_CONTROLLERS, parse_controllers
 from smds_cli.control.scenarios import DEFAULT_SCENARIO, load_scenario, override, scenario_record
-from smds_cli.files import write_csv_atomic
+from smds_cli.files import csv_text, write_text_atomic
 from smds_cli.paper.layouts import benchmark_layouts
 
 
@@ -48,6 +48,9 @@ def benchmark_command(
 
     Example: smds benchmark --scenario gentle --controllers paper,fixed:0.2,oracle --episodes 5000
     """
+    given = inputs(scenario, *(spec.split(":", 1)[-1] for spec in controllers.split(",")))
+    if out is not None and episodes_out is not None and out.resolve() == episodes_out.resolve():
+        raise typer.BadParameter("names the same file as --out; give each output its own", param_hint="--episodes-out")
     task = load_scenario(scenario)
     if step_s is not None:
         task = override(task, "--step-s", step_s=step_s)
@@ -56,10 +59,10 @@ def benchmark_command(
         result = run_benchmark(chosen, task, episodes, seed, jobs, update)
     layouts = benchmark_layouts(result)
     tidy = {"scenario": scenario_record(task), "seed": seed, "summary": result.summary, "bands": result.bands}
-    emit(result.summary if fmt is OutputFormat.csv else tidy, layouts, fmt, out)
+    emit(result.summary if fmt is OutputFormat.csv else tidy, layouts, fmt, out, given)
     if out is not None and fmt is OutputFormat.table:
         title, table = layouts[1]
         print_table(table, title)  # the summary still reaches the terminal
     if episodes_out is not None:
-        write_csv_atomic(episodes_out, result.episodes)
+        write_text_atomic(episodes_out, csv_text(result.episodes), given)
         consoles.err.print(f"wrote {episodes_out}", markup=False)

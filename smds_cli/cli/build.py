@@ -46,7 +46,7 @@ def build_fis_command(
     tune: TuneOption = False,
     smoothing: SmoothingOption = None,
     bootstrap: BootstrapOption = 0,
-    seed: Annotated[int, typer.Option(help="Seed of the bootstrap resamples.")] = 0,
+    seed: Annotated[int, typer.Option(min=0, help="Seed of the bootstrap resamples.")] = 0,
     fmt: FormatOption = OutputFormat.table,
 ) -> None:
     """Design an SMDS from human optimum margins, with a monotone output surface.

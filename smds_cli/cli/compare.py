@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from smds_cli.cli.app import FisOption, FormatOption, OutOption, handle_errors
-from smds_cli.cli.console import OutputFormat, emit
+from smds_cli.cli.console import OutputFormat, emit, inputs
 from smds_cli.datasets import dataset_path
 from smds_cli.fuzzy.loading import load_fis
 from smds_cli.paper.comparison import compare
@@ -38,4 +38,4 @@ def compare_command(
         else {"points": result.points, "figures": result.figures, "left_out": result.left_out}
     )
     # The paper's wide Table 9 has 17 columns: on a terminal it is shown one row per point.
-    emit(tidy, comparison_layouts(result, wide=fmt is not OutputFormat.table), fmt, out)
+    emit(tidy, comparison_layouts(result, wide=fmt is not OutputFormat.table), fmt, out, inputs(human, fis))

@@ -16,6 +16,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
+from smds_cli.datasets import datasets_dir
 from smds_cli.errors import InputDataError
 from smds_cli.files import write_text_atomic
 from smds_cli.output.labels import label
@@ -91,21 +92,37 @@ def print_table(table: pd.DataFrame, title: str | None = None) -> None:
     consoles.out.print(shown)
 
 
+SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".md": "markdown", ".tex": "latex"}
+
+
+def inputs(*paths: object) -> list[Path]:
+    """The command's inputs that are files or folders (a preset name such as ``paper`` is not),
+    and the shipped data, none of which an output may write over."""
+    found = [Path(str(p)) for p in paths if p is not None and Path(str(p)).exists()]
+    return [*found, datasets_dir()]
+
+
 def emit(
-    tidy: pd.DataFrame | dict, layouts: list[tuple[str, pd.DataFrame]], fmt: OutputFormat, out: Path | None
+    tidy: pd.DataFrame | dict,
+    layouts: list[tuple[str, pd.DataFrame]],
+    fmt: OutputFormat,
+    out: Path | None,
+    protected: list[Path] = (),
 ) -> None:
-    """Write the machine table (csv/json) or the people layouts (table/markdown/latex)."""
-    if fmt is OutputFormat.table:
-        if out is not None:
-            text = "\n".join(render(layout, "markdown", title, layout) for title, layout in layouts)
-            write_text_atomic(out, text)
-            consoles.err.print(f"wrote {out}")
-            return
+    """Write the machine table (csv/json) or the people layouts (table/markdown/latex) to the
+    terminal or to ``out``, never over one of the ``protected`` inputs. With ``--out`` and no
+    ``--format``, the file's suffix chooses (.csv, .json, .md, .tex; otherwise Markdown)."""
+    if fmt is OutputFormat.table and out is None:
         for title, layout in layouts:
             print_table(layout, title)
         return
+    if fmt is OutputFormat.table:
+        fmt = OutputFormat(SUFFIX_FORMATS.get(out.suffix.lower(), "markdown"))
     if fmt is OutputFormat.csv:
-        text = to_csv(tidy if isinstance(tidy, pd.DataFrame) else next(iter(tidy.values())))
+        # A result of several tables gives its first as CSV (the others need JSON).
+        text = to_csv(
+            tidy if isinstance(tidy, pd.DataFrame) else next(v for v in tidy.values() if isinstance(v, pd.DataFrame))
+        )
     elif fmt is OutputFormat.json:
         text = to_json(tidy)
     else:
@@ -113,8 +130,8 @@ def emit(
     if out is None:
         sys.stdout.write(text)
     else:
-        write_text_atomic(out, text)
-        consoles.err.print(f"wrote {out}")
+        write_text_atomic(out, text, protected)
+        consoles.err.print(f"wrote {out}", markup=False)
 
 
 @contextlib.contextmanager

@@ -9,6 +9,7 @@ import typer
 
 from smds_cli.cli.app import FormatOption, OutOption, handle_errors
 from smds_cli.cli.console import OutputFormat, choices, consoles, emit
+from smds_cli.cli.console import inputs as console_inputs
 from smds_cli.fuzzy.describe import rule_grid, rules_table, summary_lines, variables_table
 from smds_cli.fuzzy.input_checks import OutOfRangePolicy
 from smds_cli.fuzzy.loading import load_fis, save_fis
@@ -22,6 +23,7 @@ OutOfRange = choices("OutOfRange", OutOfRangePolicy)
 def fis_show(
     system_file: Annotated[str, typer.Argument(metavar="FILE", help="A preset name (paper) or a .json/.fis file.")],
     fmt: FormatOption = OutputFormat.table,
+    out: OutOption = None,
 ) -> None:
     """Print a fuzzy system: its methods, variables with their terms, and its rule table.
 
@@ -33,10 +35,11 @@ def fis_show(
         ("Variables and terms", variables_table(system)),
         ("Rule table (Table 5 layout)", grid) if grid is not None else ("Rules", rules_table(system)),
     ]
-    if fmt is OutputFormat.table:
+    if fmt is OutputFormat.table and out is None:
         for line in summary_lines(system):
             consoles.out.print(line, markup=False)
-    emit({"variables": variables_table(system), "rules": rules_table(system)}, layouts, fmt, None)
+    tidy = {"variables": variables_table(system), "rules": rules_table(system)}
+    emit(tidy, layouts, fmt, out, console_inputs(system_file))
 
 
 @handle_errors
@@ -48,8 +51,8 @@ def fis_convert(
 
     Example: smds fis convert paper smds.fis
     """
-    save_fis(load_fis(source), target)
-    consoles.err.print(f"wrote {target}")
+    save_fis(load_fis(source), target, console_inputs(source))
+    consoles.err.print(f"wrote {target}", markup=False)
 
 
 @handle_errors
@@ -72,4 +75,5 @@ def fis_eval(
     Example: smds fis eval paper --inputs cases.csv --format csv --out outputs.csv
     """
     result = evaluate_table(load_fis(system_file), inputs, out_of_range.value)
-    emit(result, [("Outputs", displayed(result, {c: 3 for c in result.columns}))], fmt, out)
+    layouts = [("Outputs", displayed(result, {c: 3 for c in result.columns}))]
+    emit(result, layouts, fmt, out, console_inputs(system_file, inputs))

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from smds_cli.cli.app import FisOption, handle_errors
+from smds_cli.cli.app import handle_errors
 from smds_cli.cli.console import PlotKind, consoles, progress_bar
 from smds_cli.paper.plot_command import draw
 from smds_cli.paper.reproduce import reproduce
@@ -40,15 +40,17 @@ def reproduce_command(
 @handle_errors
 def plot(
     kind: Annotated[PlotKind, typer.Argument(metavar="KIND", help="What to draw.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Image to write (.png or .svg).")],
-    fis: FisOption = "paper",
+    out: Annotated[Path, typer.Option("--out", "-o", help="Image to write (.png, .svg or .pdf).")],
+    fis: Annotated[
+        str | None, typer.Option("--fis", help="A preset name (paper, the default) or a .json/.fis file.")
+    ] = None,
     variable: Annotated[
         str | None, typer.Option(help="memberships: the variable (default: all, one file each).")
     ] = None,
     series: Annotated[
         Path | None, typer.Option(help="loop: a CSV from smds simulate --mode grasp (default: run it).")
     ] = None,
-    quantity: Annotated[str, typer.Option(help="loop/comparison: sm_gf or sm_pct.")] = "sm_gf",
+    quantity: Annotated[str | None, typer.Option(help="loop/comparison: sm_gf (the default) or sm_pct.")] = None,
     human: Annotated[Path | None, typer.Option(help="comparison: human optimum table (default: the paper's).")] = None,
     trials: Annotated[Path | None, typer.Option(help="trial/margins: a trial set folder.")] = None,
     trial_id: Annotated[str | None, typer.Option(help="trial: which trial (default: the first).")] = None,
@@ -61,7 +63,11 @@ def plot(
         typer.Option(help="benchmark: a CSV from smds benchmark --episodes-out (default: run the default benchmark)."),
     ] = None,
 ) -> None:
-    """Draw one of the paper's figures from a fuzzy system, a simulation CSV or a trial set.
+    """Draw one figure from a fuzzy system, a simulation CSV, a trial set or a benchmark run.
+
+    Each kind takes only its own options (memberships: --fis --variable; surface, heatmap:
+    --fis; loop: --fis --series --quantity; comparison: --fis --human --quantity; trial:
+    --trials --trial-id; margins: --trials --weight-gf --cof; benchmark: --episodes).
 
     Example: smds plot surface --fis paper --out surface.png
     """

@@ -11,6 +11,7 @@ from smds_cli.cli.console import (
     OutputFormat,
     SimulationMode,
     emit,
+    inputs,
     parse_numbers,
     print_table,
     refuse_other_mode_options,
@@ -57,14 +58,15 @@ def simulate(
         lift = simulate_lift(
             system, parse_numbers(weights, "--weights", PAPER_WEIGHTS_GF), parse_numbers(cofs, "--cofs", PAPER_COFS)
         )
-        emit(lift, lift_layouts(lift), fmt, out)
+        emit(lift, lift_layouts(lift), fmt, out, inputs(fis))
         return
     given = {name.lstrip("-").replace("-", "_"): value for name, value in grasp_options.items() if value is not None}
     settings = GraspSettings(**{k: v for k, v in given.items() if k != "cof"})
     series = simulate_grasp(system, parse_numbers(cof, "--cof", GRASP_COFS), settings)
     summary = grasp_summary(series, settings)
     layouts = grasp_layouts(series, summary)
-    emit(series if fmt is OutputFormat.csv else {"series": series, "summary": summary}, layouts, fmt, out)
+    tidy = series if fmt is OutputFormat.csv else {"series": series, "summary": summary}
+    emit(tidy, layouts, fmt, out, inputs(fis))
     if out is not None:
         title, table = layouts[0]
         print_table(table, title)  # the per-CoF summary still reaches the terminal

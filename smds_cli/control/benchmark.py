@@ -12,8 +12,6 @@ drop and crush rates.
 
 from __future__ import annotations
 
-import concurrent.futures
-import multiprocessing
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -28,6 +26,7 @@ from smds_cli.control.scenarios import Scenario
 from smds_cli.control.simulation import Outcome, simulate
 from smds_cli.errors import InputDataError
 from smds_cli.files import read_csv_table
+from smds_cli.workers import default_workers, map_in_order
 
 UNIT_EPISODES = 20_000  # episodes a worker runs at once, every controller on the same objects
 PARALLEL_FROM = 40_000  # controller-episodes; below this, worker processes cost more than they save
@@ -82,7 +81,8 @@ def episode_table(label: str, episodes: Episodes, scenario: Scenario, outcome: O
     return pd.DataFrame(table, columns=EPISODE_COLUMNS)
 
 
-def _run_unit(controllers: Sequence[Controller], scenario: Scenario, seed: int, start: int, stop: int) -> list:
+def _run_unit(unit: tuple[Sequence[Controller], Scenario, int, int, int]) -> list:
+    controllers, scenario, seed, start, stop = unit
     episodes = draw_episodes(scenario, seed, start, stop)
     return [episode_table(c.label, episodes, scenario, simulate(c, episodes, scenario)) for c in controllers]
 
@@ -90,9 +90,7 @@ def _run_unit(controllers: Sequence[Controller], scenario: Scenario, seed: int, 
 def default_jobs(work: int) -> int:
     """Worker processes for ``work`` controller-episodes: up to one per core (at most 4) for large
     runs where fork exists, else one."""
-    if work < PARALLEL_FROM or "fork" not in multiprocessing.get_all_start_methods():
-        return 1
-    return max(1, min(4, os.cpu_count() or 1))
+    return default_workers(work, PARALLEL_FROM)
 
 
 def _run_units(
@@ -100,18 +98,10 @@ def _run_units(
 ) -> list[list[pd.DataFrame]]:
     starts = list(range(0, n, UNIT_EPISODES))
     stops = [min(s + UNIT_EPISODES, n) for s in starts]
+    units = [(controllers, scenario, seed, start, stop) for start, stop in zip(starts, stops)]
     tables = []
-    if min(jobs, len(starts)) > 1:
-        context = multiprocessing.get_context("fork")
-        with concurrent.futures.ProcessPoolExecutor(max_workers=min(jobs, len(starts)), mp_context=context) as pool:
-            k = len(starts)
-            for unit in pool.map(_run_unit, [controllers] * k, [scenario] * k, [seed] * k, starts, stops):
-                tables.append(unit)
-                if progress is not None:
-                    progress(len(tables), len(starts))
-        return tables
-    for start, stop in zip(starts, stops):
-        tables.append(_run_unit(controllers, scenario, seed, start, stop))
+    for unit in map_in_order(_run_unit, units, jobs):
+        tables.append(unit)
         if progress is not None:
             progress(len(tables), len(starts))
     return tables

@@ -42,6 +42,11 @@ class GraspSettings:
     def __post_init__(self) -> None:
         positive = ("initial_grip_gf", "step_s", "grip_limit_gf", "weight_limit_gf")
         check_settings(self, InputDataError, positive, {"max_steps": 1})
+        if self.initial_grip_gf > self.grip_limit_gf:
+            raise InputDataError(
+                f"initial_grip_gf must not exceed grip_limit_gf ({self.grip_limit_gf:g}), "
+                f"but got {self.initial_grip_gf:g}: the loop would stop before its first step"
+            )
 
 
 def _step_record(cofs: np.ndarray, step: int, time_s: float, ft_gf, fn_gf, sm_gf) -> pd.DataFrame:

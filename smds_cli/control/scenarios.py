@@ -22,6 +22,7 @@ import pandas as pd
 from smds_cli.control.transport import peak_acceleration_g
 from smds_cli.datasets import datasets_dir
 from smds_cli.errors import InputDataError
+from smds_cli.files import check_regular_file
 
 DistributionKind = Literal["constant", "uniform", "log_uniform"]
 SCENARIO_NAMES = ("static", "gentle", "brisk")
@@ -93,6 +94,8 @@ TEXT_KEYS = ("name", "description")
 RANDOM_KEYS = tuple(f.name for f in fields(Scenario) if f.type == "Distribution")
 NUMBER_KEYS = tuple(f.name for f in fields(Scenario) if f.name not in TEXT_KEYS + RANDOM_KEYS)
 
+MAX_STEPS = 100_000  # control steps before the hand gives up: a bound on any episode's work
+
 # key: (lowest, highest, lowest allowed itself, highest allowed itself, what is expected)
 LIMITS: dict[str, tuple[float, float, bool, bool, str]] = {
     "weight_gf": (0, math.inf, False, False, "positive weights"),
@@ -100,8 +103,8 @@ LIMITS: dict[str, tuple[float, float, bool, bool, str]] = {
     "crush_ratio": (0, math.inf, False, False, "positive ratios"),
     "grip_limit_gf": (0, math.inf, False, False, "a positive force"),
     "initial_grip_gf": (0, math.inf, False, False, "a positive force"),
-    "step_s": (0, math.inf, False, False, "a positive time"),
-    "max_time_s": (0, math.inf, False, False, "a positive time"),
+    "step_s": (0.001, 10, True, True, "a control step from 0.001 to 10 s"),
+    "max_time_s": (0, 3600, False, True, "a positive time up to 3600 s"),
     "noise_relative": (0, math.inf, True, False, "a fraction of at least 0"),
     "noise_gf": (0, math.inf, True, False, "a force of at least 0"),
     "move_distance_m": (0, math.inf, True, False, "distances of at least 0"),
@@ -185,6 +188,12 @@ def scenario_from_dict(data: dict, source: str = "scenario", base: Scenario | No
             f"{source}: key 'initial_grip_gf': expected at most grip_limit_gf ({values['grip_limit_gf']:g}), "
             f"but got {values['initial_grip_gf']:g}"
         )
+    steps = values["max_time_s"] / values["step_s"]
+    if steps > MAX_STEPS:
+        raise InputDataError(
+            f"{source}: key 'max_time_s': at most {MAX_STEPS} control steps of step_s "
+            f"({values['step_s']:g} s), but {values['max_time_s']:g} s makes {steps:.0f}"
+        )
     return Scenario(**values)
 
 
@@ -194,6 +203,7 @@ def override(scenario: Scenario, source: str, **values: object) -> Scenario:
 
 
 def _read_json(path: Path) -> dict:
+    check_regular_file(path, InputDataError, "scenario file")
     try:
         return json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:

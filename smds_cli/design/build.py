@@ -223,8 +223,6 @@ def check_output_paths(json_path: str | os.PathLike, fis_path: str | os.PathLike
             raise DesignError(f"{option} {path}: {folder} is not a folder")
         if path.is_dir():
             raise DesignError(f"{option} {path}: is a folder, expected a file name")
-    if Path(json_path).resolve() == Path(fis_path).resolve():
-        raise DesignError(f"--out and --fis-out name the same file {json_path}")
 
 
 def write_system_files(system: FuzzySystem, json_path: str | os.PathLike, fis_path: str | os.PathLike) -> list[Path]:

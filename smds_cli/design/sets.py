@@ -40,7 +40,7 @@ class DesignSettings:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        check_settings(self, DesignError, ("grip_limit_gf",), {"ft_sets": 3, "fn_sets": 3, "bootstrap": 0})
+        check_settings(self, DesignError, ("grip_limit_gf",), {"ft_sets": 3, "fn_sets": 3, "bootstrap": 0, "seed": 0})
         if not np.isfinite(self.grip_limit_gf):
             raise DesignError(f"grip_limit_gf must be a finite number, but got {self.grip_limit_gf}")
         if self.smoothing is not None and not (np.isfinite(self.smoothing) and self.smoothing > 0):

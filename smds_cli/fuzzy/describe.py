@@ -80,11 +80,15 @@ def rules_table(system: FuzzySystem) -> pd.DataFrame:
     )
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" + ("" if n == 1 else "s")
+
+
 def summary_lines(system: FuzzySystem) -> list[str]:
     """A few lines on the system's type and methods."""
     lines = [
-        f"{system.name}: {system.type}, {len(system.inputs)} inputs, {len(system.outputs)} outputs, "
-        f"{len(system.rules)} rules",
+        f"{system.name}: {system.type}, {_count(len(system.inputs), 'input')}, "
+        f"{_count(len(system.outputs), 'output')}, {_count(len(system.rules), 'rule')}",
         f"AND {system.and_method}, OR {system.or_method}, implication {system.implication}, "
         f"aggregation {system.aggregation}, defuzzification {system.defuzzification}, {system.points} points",
     ]

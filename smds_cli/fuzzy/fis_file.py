@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import os
 import re
+from collections.abc import Iterable
 from pathlib import Path
 
 from smds_cli.errors import FisFormatError, SmdsError
@@ -293,6 +294,6 @@ def read_fis(path: str | os.PathLike) -> FuzzySystem:
     return loads(read_system_text(path), str(path))
 
 
-def write_fis(system: FuzzySystem, path: str | os.PathLike) -> Path:
-    """Write the system as a .fis file, atomically."""
-    return write_text_atomic(path, dumps(system))
+def write_fis(system: FuzzySystem, path: str | os.PathLike, protected: Iterable[Path] = ()) -> Path:
+    """Write the system as a .fis file, atomically, never over a ``protected`` input."""
+    return write_text_atomic(path, dumps(system), protected)

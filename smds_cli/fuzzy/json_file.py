@@ -25,6 +25,7 @@ from __future__ import annotations
 import json
 import math
 import os
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -252,9 +253,9 @@ def dumps(system: FuzzySystem) -> str:
     return json.dumps(system_to_dict(system), indent=2, ensure_ascii=False) + "\n"
 
 
-def write_json(system: FuzzySystem, path: str | os.PathLike) -> Path:
-    """Write the system to ``path`` atomically."""
-    return write_text_atomic(path, dumps(system))
+def write_json(system: FuzzySystem, path: str | os.PathLike, protected: Iterable[Path] = ()) -> Path:
+    """Write the system to ``path`` atomically, never over a ``protected`` input."""
+    return write_text_atomic(path, dumps(system), protected)
 
 
 def _refuse_constant(name: str) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 from pathlib import Path
 
 from smds_cli.datasets import dataset_path
@@ -29,11 +30,12 @@ def load_fis(name_or_path: str | os.PathLike) -> FuzzySystem:
     return read_json(path) if suffix == ".json" else read_fis(path)
 
 
-def save_fis(system: FuzzySystem, path: str | os.PathLike) -> Path:
-    """Write a system as smds JSON or MATLAB .fis, chosen by the file's suffix."""
+def save_fis(system: FuzzySystem, path: str | os.PathLike, protected: Iterable[Path] = ()) -> Path:
+    """Write a system as smds JSON or MATLAB .fis, chosen by the file's suffix, never over a
+    ``protected`` input."""
     suffix = Path(path).suffix.lower()
     if suffix == ".json":
-        return write_json(system, path)
+        return write_json(system, path, protected)
     if suffix == ".fis":
-        return write_fis(system, path)
+        return write_fis(system, path, protected)
     raise FisFormatError(f"{path}: expected a .json or .fis file name")

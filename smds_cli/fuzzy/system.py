@@ -7,7 +7,7 @@ antecedents hold 1-based term indices per input, negative for NOT and 0 for "don
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Literal
 
@@ -123,10 +123,6 @@ class FuzzySystem:
     def evaluate_detailed(self, inputs: np.ndarray, out_of_range: OutOfRangePolicy = "matlab") -> Evaluation:
         """Outputs with firing strengths and the no-rule-fired and out-of-range flags."""
         return evaluate(self, inputs, out_of_range=out_of_range)
-
-    def with_points(self, points: int) -> FuzzySystem:
-        """The same system sampled at another number of output points."""
-        return replace(self, points=points)
 
     def rule_text(self, rule: Rule) -> str:
         """A rule in words: 'IF Ft_s is MW AND Fn_s is MH THEN Sm_s is MM (1)'."""

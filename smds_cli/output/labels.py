@@ -81,6 +81,17 @@ LABELS: dict[str, str] = {
     "monotone": "Monotone",
     "low_sm_gf": "Low Sm (gf)",
     "high_sm_gf": "High Sm (gf)",
+    # a fuzzy system (smds fis show)
+    "variable": "Variable",
+    "role": "Role",
+    "unit": "Unit",
+    "range": "Range",
+    "term": "Term",
+    "label": "Label",
+    "shape": "Shape",
+    "params": "Parameters",
+    "rule": "Rule",
+    "text": "Text",
     # the benchmark
     "controller": "Controller",
     "episodes": "Episodes",

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Literal, get_args
+from typing import Literal
 
 import numpy as np
 import pandas as pd
@@ -19,7 +19,6 @@ from smds_cli.trials.margins import round_half_away
 
 Format = Literal["table", "csv", "json", "markdown", "latex"]
 MAX_PAGE_COLUMNS = 10  # columns of small numbers that fit a portrait page in Markdown or LaTeX
-FORMATS: tuple[str, ...] = get_args(Format)
 
 
 def _cell(value: object) -> object:
@@ -76,11 +75,12 @@ def displayed(table: pd.DataFrame, decimals: dict[str, int] | None = None) -> pd
 
 def split_columns(table: pd.DataFrame, max_columns: int = MAX_PAGE_COLUMNS) -> list[pd.DataFrame]:
     """A wide table cut into tables of at most ``max_columns`` columns that fit a page, each
-    repeating the leading label columns (those whose cells are not numbers)."""
+    repeating the key columns: the fewest leading columns that tell the rows apart (Table 9's
+    quantity and source, a benchmark band's controller and CoF band)."""
     if table.shape[1] <= max_columns:
         return [table]
-    keys = 0
-    while keys < table.shape[1] - 1 and pd.to_numeric(table.iloc[:, keys], errors="coerce").isna().all():
+    keys = 1
+    while keys < min(table.shape[1] - 1, max_columns - 1) and table.iloc[:, :keys].duplicated().any():
         keys += 1
     per_part = max(1, max_columns - keys)
     data = list(range(keys, table.shape[1]))

@@ -41,7 +41,10 @@ def analysis_layouts(analysis: Analysis) -> Layouts:
     return layouts
 
 
-OUTSIDE_NOTE = "* the slip grip W / (2 mu) is past the SMDS's Fn_s range: evaluated unclipped, as MATLAB does"
+OUTSIDE_NOTE = (
+    "* the weight W (Ft_s) or the slip grip W / (2 mu) (Fn_s) is past the SMDS's input range: "
+    "evaluated unclipped, as MATLAB does"
+)
 
 
 def lift_layouts(lift: pd.DataFrame) -> Layouts:

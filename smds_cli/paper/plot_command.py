@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import textwrap
 from pathlib import Path
-from typing import Literal, get_args
+from typing import Literal
 
 import numpy as np
 import pandas as pd
@@ -14,9 +14,9 @@ from smds_cli.control.benchmark import DEFAULT_EPISODES, TRADEOFF_MARGINS, read_
 from smds_cli.control.closed_loop import GRASP_COLUMNS, simulate_grasp
 from smds_cli.control.controllers import DEFAULT_CONTROLLERS, parse_controllers
 from smds_cli.control.scenarios import load_scenario
-from smds_cli.datasets import dataset_path
+from smds_cli.datasets import dataset_path, table1_margins
 from smds_cli.errors import InputDataError, TrialRejected
-from smds_cli.files import atomic_path
+from smds_cli.files import atomic_path, read_csv_table
 from smds_cli.fuzzy.loading import load_fis
 from smds_cli.output.benchmark_figures import plot_benchmark
 from smds_cli.output.figures import (
@@ -37,34 +37,66 @@ from smds_cli.trials.trial import measure_trial
 PlotKind = Literal["memberships", "surface", "heatmap", "loop", "comparison", "trial", "margins", "benchmark"]
 
 
+FIGURE_SUFFIXES = ("png", "svg", "pdf")
+
+# The options each kind uses; giving another is an error, not silently ignored.
+KIND_OPTIONS: dict[str, tuple[str, ...]] = {
+    "memberships": ("fis", "variable"),
+    "surface": ("fis",),
+    "heatmap": ("fis",),
+    "loop": ("fis", "series", "quantity"),
+    "comparison": ("fis", "human", "quantity"),
+    "trial": ("trials", "trial_id"),
+    "margins": ("trials", "weight_gf", "cof"),
+    "benchmark": ("episodes",),
+}
+
+
+def check_figure_path(path: Path) -> Path:
+    """A figure's file name: .png, .svg or .pdf (checked before any work)."""
+    if path.suffix.lower().lstrip(".") not in FIGURE_SUFFIXES:
+        raise InputDataError(f"{path}: expected a .png, .svg or .pdf file name")
+    return path
+
+
 def save(ax, path: Path) -> Path:
     """Write the Axes' figure to ``path`` (format from the suffix), atomically."""
-    suffix = path.suffix.lower().lstrip(".")
-    if suffix not in ("png", "svg", "pdf"):
-        raise InputDataError(f"{path}: expected a .png, .svg or .pdf file name")
+    check_figure_path(path)
     with atomic_path(path) as temporary:
-        ax.figure.savefig(temporary, format=suffix, dpi=110)
+        ax.figure.savefig(temporary, format=path.suffix.lower().lstrip("."), dpi=110)
     return path
 
 
 def _series(path: Path | None, fis: str) -> pd.DataFrame:
+    """The closed loop's series: run it, or read a ``smds simulate --mode grasp --format csv``."""
     if path is None:
         return simulate_grasp(load_fis(fis))
-    table = pd.read_csv(path)
+    table = read_csv_table(path, InputDataError)
     missing = [c for c in GRASP_COLUMNS if c not in table.columns]
     if missing:
         raise InputDataError(
             f"{path}: missing column(s) {', '.join(missing)} (expected smds simulate --mode grasp output)"
         )
-    return table
+    numbers = table[GRASP_COLUMNS].apply(pd.to_numeric, errors="coerce")
+    bad = numbers.isna() & table[GRASP_COLUMNS].notna()
+    if bad.to_numpy().any():
+        row, column = np.argwhere(bad.to_numpy())[0]
+        raise InputDataError(f"{path}: row {row + 2}, column {GRASP_COLUMNS[column]}: expected a number")
+    if numbers.dropna(subset=["sm_gf"]).empty:
+        raise InputDataError(f"{path}: no step with a margin to draw")
+    return numbers
 
 
 def _margins(trials: Path | None, weight_gf: float | None, cof: float | None) -> tuple[np.ndarray, str]:
     if trials is None:
-        table = pd.read_csv(dataset_path("paper", "table1_margins.csv"), comment="#")
+        table = table1_margins()
         return table["sm_gf"].to_numpy(), "Table 1: 300 gf, mu_s 0.55"
+    if (weight_gf is None) != (cof is None):
+        raise InputDataError("--weight-gf and --cof name a point together: give both, or neither for the first")
     analysis = analyse_trial_set(trials)
     ok = analysis.trials[analysis.trials["status"] == "ok"]
+    if ok.empty:
+        raise InputDataError(f"{trials}: no trial gave a margin (see smds analyze for the reasons)")
     if weight_gf is None or cof is None:
         weight_gf, cof = float(ok["weight_gf"].iloc[0]), float(ok["cof"].iloc[0])
     point = ok[(ok["weight_gf"] == weight_gf) & (ok["cof"] == cof)]
@@ -117,10 +149,10 @@ def _trial_figure(trials: Path | None, trial_id: str | None):
 def draw(
     kind: str,
     out: Path,
-    fis: str = "paper",
+    fis: str | None = None,
     variable: str | None = None,
     series: Path | None = None,
-    quantity: str = "sm_gf",
+    quantity: str | None = None,
     human: Path | None = None,
     trials: Path | None = None,
     trial_id: str | None = None,
@@ -128,17 +160,31 @@ def draw(
     cof: float | None = None,
     episodes: Path | None = None,
 ) -> list[Path]:
-    """Draw ``kind`` and write it to ``out``; memberships of every variable go to one file each."""
-    out = Path(out)
-    if kind not in get_args(PlotKind):
-        raise InputDataError(f"expected a plot kind in {', '.join(get_args(PlotKind))}, but got {kind!r}")
-    if quantity not in ("sm_gf", "sm_pct"):
+    """Draw ``kind`` and write it to ``out``; memberships of every variable go to one file each.
+    Options the kind does not use must be None (KIND_OPTIONS); ``fis`` defaults to ``paper``
+    and ``quantity`` to ``sm_gf``."""
+    given = dict(fis=fis, variable=variable, series=series, quantity=quantity, human=human, trials=trials,
+                 trial_id=trial_id, weight_gf=weight_gf, cof=cof, episodes=episodes)  # fmt: skip
+    if kind not in KIND_OPTIONS:
+        raise InputDataError(f"expected a plot kind in {', '.join(KIND_OPTIONS)}, but got {kind!r}")
+    unused = [name for name, value in given.items() if value is not None and name not in KIND_OPTIONS[kind]]
+    if unused:
+        raise InputDataError(f"--{unused[0].replace('_', '-')}: not used by plot {kind}")
+    if (quantity or "sm_gf") not in ("sm_gf", "sm_pct"):
         raise InputDataError(f"--quantity: expected sm_gf or sm_pct, but got {quantity!r}")
+    return _draw(
+        kind, check_figure_path(Path(out)), **{**given, "fis": fis or "paper", "quantity": quantity or "sm_gf"}
+    )
+
+
+def _draw(kind: str, out: Path, fis: str, variable, series, quantity: str, human, trials, trial_id, weight_gf, cof,
+          episodes) -> list[Path]:  # fmt: skip
     if kind == "memberships":
         system = load_fis(fis)
         variables = [v for v in system.inputs + system.outputs if variable in (None, v.name)]
         if not variables:
-            raise InputDataError(f"no variable {variable!r} in {system.name}")
+            names = ", ".join(v.name for v in system.inputs + system.outputs)
+            raise InputDataError(f"no variable {variable!r} in {system.name} (it has {names})")
         if len(variables) == 1:
             return [save(plot_memberships(variables[0]), out)]
         return [save(plot_memberships(v), out.with_name(f"{out.stem}_{v.name}{out.suffix}")) for v in variables]

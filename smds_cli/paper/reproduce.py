@@ -11,7 +11,7 @@ import pandas as pd
 
 from smds_cli.control.closed_loop import GRASP_COFS, simulate_grasp
 from smds_cli.control.lifting import simulate_lift
-from smds_cli.datasets import dataset_path
+from smds_cli.datasets import dataset_path, datasets_dir, table1_margins
 from smds_cli.files import output_folder, write_text_atomic
 from smds_cli.fuzzy.describe import rule_grid, term_ranges
 from smds_cli.fuzzy.loading import load_fis
@@ -36,7 +36,7 @@ from smds_cli.trials.trial import measure_trial
 
 
 def _tables_1_2(report: Report, out: Path) -> None:
-    margins = pd.read_csv(dataset_path("paper", "table1_margins.csv"), comment="#")
+    margins = table1_margins()
     optimum = lowest_weighted_average(margins["sm_gf"].to_numpy())
     table2 = pd.DataFrame({"sm_gf": optimum.values_gf, "w": optimum.weights})
     write_csv(out, "table2_lowest14.csv", table2, report)
@@ -226,7 +226,7 @@ def _figures(
     kind = " (synthetic)" if report.synthetic_trials else ""
     ax = plot_trial(log, measures, title=f"Trial {first['trial_id']}{kind}")
     save_figure(ax, out, "trial_liftoff", report, svg)
-    margins = pd.read_csv(dataset_path("paper", "table1_margins.csv"), comment="#")["sm_gf"].to_numpy()
+    margins = table1_margins()["sm_gf"].to_numpy()
     ax = plot_margin_distribution(margins, title="Table 1: the 70 margins at 300 gf, mu_s 0.55")
     save_figure(ax, out, "table1_margins", report, svg)
     report.sections.append(
@@ -269,7 +269,9 @@ def reproduce(
     synthetic = trials.resolve() == demo.resolve()
     label = "the shipped synthetic demo trial set (datasets/demo)" if synthetic else f"the trial set {trials}"
     report = Report(trials_label=label, synthetic_trials=synthetic)
-    with output_folder(out_dir, protected=[trials, trials / "trials.csv"]) as out:
+    # Neither the trial set nor the shipped data may be written over (their tables are the ones
+    # the report compares with).
+    with output_folder(out_dir, protected=[trials, datasets_dir()]) as out:
         _reproduce_into(out, report, trials, svg, _StageProgress(progress))
     return report
 

@@ -7,9 +7,6 @@ results) never replaces the computed value: it is kept as ``manifest_<name>``.
 
 from __future__ import annotations
 
-import concurrent.futures
-import multiprocessing
-import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,6 +19,7 @@ from smds_cli.trials.logs import read_log
 from smds_cli.trials.manifest import BAD_ROW_STATUS, MANIFEST_COLUMNS, read_manifest
 from smds_cli.trials.optimum import point_optima, subject_figures
 from smds_cli.trials.trial import RESULT_COLUMNS, AnalysisOptions, GripChoice, WeightSource, analyse_log
+from smds_cli.workers import default_workers, map_in_order
 
 __all__ = ["AnalysisOptions", "GripChoice", "WeightSource", "Analysis", "analyse_trial_set", "write_analysis"]
 
@@ -70,6 +68,10 @@ def _trial_row(folder: Path, row: dict, options: AnalysisOptions) -> dict:
         return {"status": rejected.status, "reason": rejected.reason, "warnings": ""}
 
 
+def _trial_batch(batch: tuple[Path, list[dict], AnalysisOptions]) -> list[dict]:
+    return _trial_rows(*batch)
+
+
 def _trial_rows(folder: Path, rows: list[dict], options: AnalysisOptions) -> list[dict]:
     return [_trial_row(folder, row, options) for row in rows]
 
@@ -79,18 +81,10 @@ def _analyse_rows(
 ) -> list[dict]:
     """Every trial's result, in manifest order; with ``jobs`` > 1 in forked worker processes,
     each reading and analysing its own batch of logs (the work is independent per trial)."""
-    batches = [rows[start : start + PARALLEL_BATCH] for start in range(0, len(rows), PARALLEL_BATCH)]
+    batches = [(folder, rows[start : start + PARALLEL_BATCH], options) for start in range(0, len(rows), PARALLEL_BATCH)]
     results: list[dict] = []
-    if jobs > 1:
-        context = multiprocessing.get_context("fork")
-        with concurrent.futures.ProcessPoolExecutor(max_workers=jobs, mp_context=context) as pool:
-            for batch in pool.map(_trial_rows, [folder] * len(batches), batches, [options] * len(batches)):
-                results += batch
-                if progress is not None:
-                    progress(len(results), len(rows))
-        return results
-    for batch in batches:
-        results += _trial_rows(folder, batch, options)
+    for batch in map_in_order(_trial_batch, batches, jobs):
+        results += batch
         if progress is not None:
             progress(len(results), len(rows))
     return results
@@ -98,9 +92,7 @@ def _analyse_rows(
 
 def default_jobs(n_trials: int) -> int:
     """Worker processes for a trial set: one per core (at most 4) for large sets where fork exists."""
-    if n_trials < PARALLEL_FROM or "fork" not in multiprocessing.get_all_start_methods():
-        return 1
-    return max(1, min(4, os.cpu_count() or 1))
+    return default_workers(n_trials, PARALLEL_FROM)
 
 
 def _renamed_clashes(manifest: pd.DataFrame, path: Path) -> pd.DataFrame:
@@ -162,8 +154,7 @@ def write_analysis(analysis: Analysis, out_dir: str | Path, trial_set: str | Pat
     folder, whose trials.csv would be overwritten, nor would any of its files be."""
     out_dir = Path(out_dir)
     tables = {"trials.csv": analysis.trials, "optimum.csv": analysis.optimum, "subjects.csv": analysis.subjects}
-    protected = [] if trial_set is None else [Path(trial_set), *(Path(trial_set) / name for name in tables)]
-    with output_folder(out_dir, protected) as staging:
+    with output_folder(out_dir, [] if trial_set is None else [Path(trial_set)]) as staging:
         for name, table in tables.items():
             write_csv_atomic(staging / name, table)
     return [out_dir / name for name in tables]

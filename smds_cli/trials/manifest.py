@@ -44,7 +44,7 @@ def _positive(text: str) -> float:
 def _inside(root: str, relative: str) -> bool:
     """Whether a log path stays in the trial set's folder, as written and where it resolves
     (a symbolic link may point anywhere)."""
-    if not relative or os.path.isabs(relative):
+    if not relative or os.path.isabs(relative) or "\x00" in relative:  # a NUL names no file at all
         return False
     written = os.path.normpath(os.path.join(root, relative))
     resolved = os.path.realpath(written)

@@ -48,7 +48,7 @@ class OptimumOptions:
 
 def check_optimum_options(options: OptimumOptions) -> None:
     """Raise TrialSetError naming the first per-point setting that cannot be used."""
-    check_settings(options, TrialSetError, ("resolution_gf",), {"lowest": 1, "bootstrap": 0})
+    check_settings(options, TrialSetError, ("resolution_gf",), {"lowest": 1, "bootstrap": 0, "seed": 0})
     if options.estimator not in ESTIMATORS:
         raise TrialSetError(f"estimator must be one of {', '.join(ESTIMATORS)}, but got {options.estimator!r}")
     for name in ("quantile", "confidence"):

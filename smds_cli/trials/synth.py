@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from smds_cli.datasets import dataset_path
+from smds_cli.datasets import dataset_path, table1_margins
 from smds_cli.errors import InputDataError
 from smds_cli.files import write_text_atomic
 from smds_cli.trials.human_table import read_human_table
@@ -54,13 +54,17 @@ class SynthSettings:
             raise InputDataError(f"rate_hz must be between 10 and 100000, but got {self.rate_hz}")
         if self.noise_gf < 0 or self.max_offset_gf < 0:
             raise InputDataError("noise_gf and max_offset_gf must not be negative")
+        if not (isinstance(self.seed, int) and self.seed >= 0):
+            raise InputDataError(f"seed must be a whole number 0 or more, but got {self.seed}")
+        if not 0 < self.limit_gf < np.inf:
+            raise InputDataError(f"limit_gf must be a positive number, but got {self.limit_gf}")
         if self.shape not in ("bell", "ramp"):
             raise InputDataError(f"shape must be bell or ramp, but got {self.shape!r}")
 
 
 def table1_matrix() -> np.ndarray:
     """Table 1's margins as (subject, repetition), 14 x 5."""
-    table = pd.read_csv(dataset_path("paper", "table1_margins.csv"), comment="#")
+    table = table1_margins()
     table["k"] = table["subject"].str[1:].astype(int)
     return table.pivot(index="k", columns="repetition", values="sm_gf").to_numpy(float)
 

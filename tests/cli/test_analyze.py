@@ -90,10 +90,13 @@ def test_the_trial_set_is_never_the_output_folder(run, tmp_path):
     manifest = (trial_set / "trials.csv").read_bytes()
     result = run("analyze", trial_set, "--out", trial_set)
     assert result.exit_code == 1 and "is an input of the command" in result.stderr
+    inside = run("analyze", trial_set, "--out", trial_set / "results")
+    assert inside.exit_code == 1 and "or inside it" in inside.stderr
     assert (trial_set / "trials.csv").read_bytes() == manifest
 
 
 def test_a_manifest_without_rows_is_one_line(run, tmp_path):
-    (tmp_path / "trials.csv").write_text("trial_id,subject,weight_gf,cof,repetition,file\n")
-    result = run("analyze", tmp_path, "--out", tmp_path / "out")
+    (tmp_path / "set").mkdir()
+    (tmp_path / "set" / "trials.csv").write_text("trial_id,subject,weight_gf,cof,repetition,file\n")
+    result = run("analyze", tmp_path / "set", "--out", tmp_path / "out")
     assert result.exit_code == 1 and result.stderr.strip().endswith("lists no trials (a header and no rows)")

@@ -105,7 +105,7 @@ def test_bad_scenario_file_is_one_line_and_writes_nothing(run, tmp_path, data, m
     [
         (("--controllers", "paper,pid"), "unknown controller 'pid'"),
         (("--scenario", "windy"), "unknown scenario 'windy'"),
-        (("--step-s", "-1"), "--step-s: key 'step_s': expected a positive time, but got -1"),
+        (("--step-s", "-1"), "--step-s: key 'step_s': expected a control step from 0.001 to 10 s, but got -1"),
     ],
 )
 def test_bad_options_are_one_line(run, args, message):

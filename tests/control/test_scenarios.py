@@ -78,7 +78,9 @@ def test_a_file_changes_what_it_names(tmp_path):
         ({"cof_drop_fraction": {"uniform": None}}, "key 'cof_drop_fraction': uniform needs its parameters"),
         ({"cof_drop_fraction": 1.0}, "key 'cof_drop_fraction': expected fractions in [0, 1)"),
         ({"initial_grip_gf": 3000}, "key 'initial_grip_gf': expected at most grip_limit_gf (2800), but got 3000"),
-        ({"max_time_s": -2}, "key 'max_time_s': expected a positive time, but got -2"),
+        ({"max_time_s": -2}, "key 'max_time_s': expected a positive time up to 3600 s, but got -2"),
+        ({"step_s": 1e-6}, "key 'step_s': expected a control step from 0.001 to 10 s, but got 1e-06"),
+        ({"max_time_s": 3000, "step_s": 0.01}, "key 'max_time_s': at most 100000 control steps"),
         ({"step_s": "fast"}, "key 'step_s': expected a number, but got \"fast\""),
         ({"weight_gf": {"uniform": [900, 300]}}, "key 'weight_gf': uniform needs low <= high"),
     ],
@@ -95,14 +97,14 @@ def test_bad_files_are_one_line_naming_the_key(tmp_path, data, message):
 def test_unreadable_and_unknown_scenarios(tmp_path):
     with pytest.raises(InputDataError, match="unknown scenario 'windy': expected one of static, gentle, brisk"):
         load_scenario("windy")
-    with pytest.raises(InputDataError, match="no such file"):
+    with pytest.raises(InputDataError, match="no such scenario file"):
         load_scenario(tmp_path / "missing.json")
     (tmp_path / "broken.json").write_text("{")
     with pytest.raises(InputDataError, match="not a JSON scenario file"):
         load_scenario(tmp_path / "broken.json")
     with pytest.raises(InputDataError, match="missing key"):
         scenario_from_dict({"name": "bare"})
-    with pytest.raises(InputDataError, match="--step-s: key 'step_s': expected a positive time"):
+    with pytest.raises(InputDataError, match="--step-s: key 'step_s': expected a control step from 0.001 to 10 s"):
         override(load_scenario(), "--step-s", step_s=0)
 
 

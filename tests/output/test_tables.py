@@ -54,9 +54,9 @@ def test_people_formats_have_worded_headers_with_units():
 
 def test_a_table_too_wide_for_a_page_comes_in_parts_with_its_labels():
     # Table 9's layout: two label columns and 15 points.
-    wide = pd.DataFrame({"quantity": ["Sm (gf)", "Sm (%)"], "source": ["Human", "SMDS"]})
+    wide = pd.DataFrame({"quantity": ["Sm (gf)", "Sm (gf)", "Sm (%)", "Sm (%)"], "source": ["Human", "SMDS"] * 2})
     for k in range(15):
-        wide[f"p{k}"] = [str(k), str(k + 1)]
+        wide[f"p{k}"] = [str(k), str(k + 1), str(k + 2), str(k + 3)]
     parts = split_columns(wide)
     assert [list(p.columns[:2]) for p in parts] == [["quantity", "source"]] * 2
     assert [p.shape[1] for p in parts] == [10, 9]
@@ -72,3 +72,14 @@ def test_json_writes_infinity_as_text_not_invalid_json():
         {"x": "-inf"},
         {"x": None},
     ]
+
+
+def test_split_parts_keep_every_key_column_even_a_numeric_one():
+    # A benchmark's per-band table: the controller and the (numeric) CoF band tell rows apart.
+    bands = pd.DataFrame({"controller": ["paper", "paper", "oracle", "oracle"], "cof_band": ["0.07", "0.14"] * 2})
+    for k in range(12):
+        bands[f"c{k}"] = [str(k)] * 4
+    parts = split_columns(bands)
+    assert all(list(part.columns[:2]) == ["controller", "cof_band"] for part in parts) and len(parts) == 2
+    grid_like = pd.DataFrame({"CoF": ["0.50", "0.75"], **{f"{w} gf": ["1", "2"] for w in range(100, 1300, 100)}})
+    assert all(part.columns[0] == "CoF" for part in split_columns(grid_like))
