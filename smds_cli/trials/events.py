@@ -3,8 +3,10 @@ definitions, Luciw et al. 2014): contact of each digit, load-phase start, the pr
 durations and the peak grip and load rates (the grip/load ratio at lift-off and the static hold
 are read in :mod:`smds_cli.trials.trial`).
 
-Force rates are Savitzky-Golay derivatives, polynomial order 3 over ``SG_WINDOW_S`` (31 samples
-at 500 Hz, as WAY-EEG-GAL). An onset (a digit's contact, the load-phase start):
+Force rates are Savitzky-Golay derivatives over ``SG_WINDOW_S`` (31 samples at 500 Hz, as
+WAY-EEG-GAL): polynomial order 3 for onsets; peak rates are a local quadratic's slope fitted to
+the samples between onset and lift-off alone (:func:`peak_rate_gfs`). An onset (a digit's
+contact, the load-phase start):
 
 1. Reference: the last sample before the force's peak below ``REFERENCE_SHARE`` (25 %) of it.
 2. Threshold crossing: step back from there while the rate stays above the baseline's mean
@@ -30,12 +32,13 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import savgol_coeffs
+from scipy.signal import savgol_coeffs, savgol_filter
 
 from smds_cli.trials.baseline import NOISE_FLOOR_GF
 
 SG_WINDOW_S = 0.062
 SG_ORDER = 3
+PEAK_RATE_ORDER = 2  # inside the segment the slope of a line: no overshoot at a kink
 ONSET_SD = 4.0
 REFERENCE_SHARE = 0.25
 ONSET_LOOKBACK_S = 0.15
@@ -195,24 +198,32 @@ def refined_onset(time_s: np.ndarray, force: np.ndarray, crossing: int, peak_gf:
     return float(origin + onset)
 
 
-def onset_s(time_s: np.ndarray, force: np.ndarray, stop: int, baseline: int, rate_hz: float, rate_until: int):
+def onset_s(time_s: np.ndarray, force: np.ndarray, stop: int, baseline: int, rate_hz: float) -> float:
     """Steps 1-3 for one tared force whose peak is sought up to sample ``stop``: the onset time
-    (NaN if it never rises) and the force's rate up to at least ``rate_until`` (for its peak rate)."""
+    (NaN if it never rises)."""
     reference, peak = reference_index(force, baseline, stop)
-    upto = min(force.size, max(reference, rate_until) + rate_kernel(rate_hz).size)
-    rate = force_rate(force[:upto], rate_hz)  # rates past this are never read
     if reference < 0:
-        return float("nan"), rate
+        return float("nan")
+    rate = force_rate(force[: min(force.size, reference + rate_kernel(rate_hz).size)], rate_hz)
     crossing = threshold_crossing(rate, reference, baseline, rate_hz)
-    return refined_onset(time_s, force, crossing, peak), rate
+    return refined_onset(time_s, force, crossing, peak)
 
 
-def _peak_rate(rate: np.ndarray, time_s: np.ndarray, from_s: float, to_s: float) -> float:
-    """The largest rate between two times (NaN if either is unknown or none lies between)."""
+def peak_rate_gfs(force_gf: np.ndarray, time_s: np.ndarray, rate_hz: float, from_s: float, to_s: float) -> float:
+    """The largest rate of a force between two times (NaN if either is unknown or too few samples
+    lie between), fitted to those samples alone: a local quadratic's slope over the
+    Savitzky-Golay window, one-sided at the two ends. So the kinks at the ends (the onset, the
+    load levelling off at lift-off) never enter a window, where the order-3 rate overshoots a
+    ramp's start by 6 %, and a rate still rising at lift-off is read there, not half a window
+    before."""
     if not (np.isfinite(from_s) and np.isfinite(to_s)):
         return float("nan")
-    inside = (time_s >= from_s) & (time_s <= to_s)
-    return float(np.max(rate[inside])) if inside.any() else float("nan")
+    segment = force_gf[int(np.searchsorted(time_s, from_s)) : int(np.searchsorted(time_s, to_s, side="right"))]
+    window = min(sg_window(rate_hz), segment.size - (1 - segment.size % 2))  # odd, within the segment
+    if window <= PEAK_RATE_ORDER:
+        return float("nan")
+    rate = savgol_filter(segment, window, PEAK_RATE_ORDER, deriv=1, delta=1.0 / rate_hz, mode="interp")
+    return float(np.max(rate))
 
 
 def timing_events(forces: Forces) -> dict[str, float]:
@@ -222,24 +233,18 @@ def timing_events(forces: Forces) -> dict[str, float]:
     peak grip and load rates from first contact (load start) to lift-off."""
     rate_hz, time_s, baseline = forces.rate_hz, forces.time_s, forces.baseline
     liftoff = int(np.searchsorted(time_s, forces.liftoff_s))
-    (thumb_touch, thumb_rate), (index_touch, index_rate) = (
-        onset_s(time_s, digit, forces.plateau_stop, baseline, rate_hz, liftoff)
-        for digit in (forces.thumb_gf, forces.index_gf)
-    )
-    touches = [thumb_touch, index_touch]
-    load_start, load_rate = onset_s(time_s, forces.load_gf, liftoff, baseline, rate_hz, liftoff)
-    size = min(thumb_rate.size, index_rate.size)
-    rates = [thumb_rate[:size], index_rate[:size]]
+    touches = [
+        onset_s(time_s, digit, forces.plateau_stop, baseline, rate_hz) for digit in (forces.thumb_gf, forces.index_gf)
+    ]
+    load_start = onset_s(time_s, forces.load_gf, liftoff, baseline, rate_hz)
     found = [touch for touch in touches if np.isfinite(touch)]
     first_touch = min(found) if found else float("nan")
-    combined = {"thumb": rates[0], "index": rates[1], "mean": (rates[0] + rates[1]) / 2.0}  # the rate is linear
-    grip_rate = combined[forces.grip] if forces.grip in combined else force_rate(forces.grip_gf[:size], rate_hz)
     return {
         "touch_thumb_s": touches[0],
         "touch_index_s": touches[1],
         "load_start_s": load_start,
         "preload_s": load_start - first_touch,
         "loading_s": forces.liftoff_s - load_start,
-        "peak_grip_rate_gfs": _peak_rate(grip_rate, time_s[:size], first_touch, forces.liftoff_s),
-        "peak_load_rate_gfs": _peak_rate(load_rate, time_s[: load_rate.size], load_start, forces.liftoff_s),
+        "peak_grip_rate_gfs": peak_rate_gfs(forces.grip_gf, time_s, rate_hz, first_touch, forces.liftoff_s),
+        "peak_load_rate_gfs": peak_rate_gfs(forces.load_gf, time_s, rate_hz, load_start, forces.liftoff_s),
     }

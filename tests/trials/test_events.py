@@ -45,10 +45,13 @@ def test_smooth_onsets_in_noise_are_only_known_to_tens_of_ms():
 
 
 @pytest.mark.parametrize("noise_gf", [0.0, 0.5])
-def test_peak_rates_within_5_percent(noise_gf):
-    """Bell-shaped (minimum-jerk) rates peaking well before lift-off; truth: the formulas' rates
-    (30 A u^2 (1 - u)^2 / T) at their peak on a fine grid up to lift-off."""
-    trace = event_trace("minjerk")
+@pytest.mark.parametrize(("kind", "exponent"), [("minjerk", 1.0), ("linear", 1.0), ("power", 1.5), ("power", 2.5)])
+def test_peak_rates_within_5_percent(kind, exponent, noise_gf):
+    """Bell-shaped (minimum-jerk) rates peaking well before lift-off, ramps that start with a kink
+    (where an order-3 derivative overshoots by 6 %) and rates still rising at lift-off (t^1.5,
+    t^2.5: the peak is the rate at lift-off); truth: the formulas' rates (for minimum-jerk
+    30 A u^2 (1 - u)^2 / T) at their peak on a fine grid up to lift-off."""
+    trace = event_trace(kind, exponent)
     result = analyse_log(sample(trace, 1000, trace.liftoff_s + 0.6, noise_gf, seed=1), 300.0, 0.55)
     grid = np.linspace(0.3, trace.liftoff_s, 20001)
     grip_peak = float(np.max(0.5 * (trace.thumb.rate(grid) + trace.index.rate(grid))))

@@ -72,6 +72,19 @@ def test_a_spike_or_dropout_in_the_loading_phase_moves_it_by_at_most_2_ms(loadin
     assert abs(liftoff.time_s - trace.liftoff_s) <= 0.002
 
 
+def test_a_dropout_to_zero_just_before_lift_off_moves_it_by_at_most_1_ms(loading_trace):
+    # Every sample of the last 30 ms before lift-off in turn read as 0 gf, where a dropout lands
+    # inside the local fit's window (the worst place: measured 0.83 ms); truth: the clean log.
+    trace, log = loading_trace
+    clean = detect_liftoff(log.time_s, log.base_gf).time_s
+    moves = []
+    for i in np.flatnonzero((log.time_s >= trace.liftoff_s - 0.030) & (log.time_s <= trace.liftoff_s)):
+        glitched = log.base_gf.copy()
+        glitched[i] = 0.0
+        moves.append(abs(detect_liftoff(log.time_s, glitched).time_s - clean))
+    assert len(moves) >= 29 and max(moves) <= 0.001
+
+
 def test_a_put_down_after_the_hold_is_not_an_end_of_log_problem(loading_trace):
     # The object is put back 0.3 s after a 0.2 s hold; the old detector took the end of the log.
     trace, _ = loading_trace

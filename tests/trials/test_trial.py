@@ -33,15 +33,17 @@ def test_every_shape_family_without_noise(rate_hz):
             assert result["sm_gf"] == pytest.approx(true_margin(trace, cof), abs=0.5)
 
 
+@pytest.mark.parametrize("draw", [parallel_trace, random_trace], ids=["parallel", "any"])
 @pytest.mark.parametrize(("cof", "bound_gf"), [(0.75, 2.0), (0.55, 2.0), (0.28, 2.0), (0.14, 4.0)])
-def test_noise_of_half_a_gf_at_1_khz(cof, bound_gf):
+def test_noise_of_half_a_gf_at_1_khz(cof, bound_gf, draw):
     """0.5 gf of noise and offsets up to 10 gf on every channel: margins within 2 gf for
-    CoF >= 0.28 and 4 gf at 0.14 (the base's error times 1 / (2 mu), eq. 3). Grips rise at most
-    twice as fast as the load at lift-off, each relative to its level (parallel, as people do)."""
+    CoF >= 0.28 and 4 gf at 0.14 (the base's error times 1 / (2 mu), eq. 3), for grips that rise
+    at most twice as fast as the load at lift-off, each relative to its level (parallel, as
+    people do), and for grips of any shape and lead or lag of their own."""
     rng = np.random.default_rng(int(100 * cof))
     for _ in range(24):
         weight = float(rng.choice([300.0, 500.0]))
-        trace = parallel_trace(rng, weight, cof, rng.uniform(20, 150))
+        trace = draw(rng, weight, cof, rng.uniform(20, 150))
         offsets = tuple(rng.uniform(-10, 10, 3))
         trace = Trace(trace.load, trace.thumb, trace.index, weight, offsets_gf=offsets)
         log = sample(trace, 1000, trace.liftoff_s + 0.6, 0.5, seed=int(rng.integers(1 << 30)), phase=rng.uniform())
@@ -68,9 +70,10 @@ def test_put_down_after_the_hold_is_ok():
     assert result["status"] == "ok" and result["sm_gf"] == pytest.approx(45.0, abs=2.0)
 
 
-@pytest.mark.parametrize("share", [0.6, 0.9])
+@pytest.mark.parametrize("share", [0.6, 0.88])
 def test_a_partial_lift_is_no_liftoff_with_both_numbers(share):
-    # The fingers slip: the load rises to only 60 % (90 %) of the weight and stays there.
+    # The fingers slip: the load rises to only 60 % (88 %) of the weight and stays there. (90 %
+    # is the tolerance itself: not "more than 10 % short", and noise decides it either way.)
     load = Profile("minjerk", 0.45, 0.8, share * 300.0)
     grip = Profile("minjerk", 0.4, 0.9, 400.0)
     log = sample(Trace(load, grip, grip, 300.0), 1000, 2.0, 0.5, seed=3)
