@@ -52,6 +52,8 @@ def _report(result: Analysis, out: Path | None) -> None:
         consoles.err.print(f"... and {len(rejected) - SHOWN} more rejected trials{where}", markup=False)
     for row in result.warnings.itertuples(index=False):
         consoles.err.print(f"warning: {row.trials} trial(s), first {row.first}: {row.example}{where}", markup=False)
+    for note in result.notes:
+        consoles.err.print(f"note: {note}", markup=False)
 
 
 EstimatorChoice = choices("EstimatorChoice", optimum.Estimator)
@@ -61,7 +63,9 @@ EstimatorOption = Annotated[
 ]
 BootstrapOption = Annotated[
     int,
-    typer.Option(help="Resample the subjects this many times (e.g. 1000) for each optimum's 95 % interval; 0: off."),
+    typer.Option(
+        help="Resample the subjects this many times (at least 100; 1000 is usual) for each optimum's 95 % interval."
+    ),
 ]
 SeedOption = Annotated[int, typer.Option(min=0, help="Seed of the bootstrap resamples.")]
 

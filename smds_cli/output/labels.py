@@ -61,7 +61,7 @@ LABELS: dict[str, str] = {
     "human_sm_pct_max": "Highest human Sm (%)",
     "smds_sm_pct_min": "Lowest SMDS Sm (%)",
     "smds_sm_pct_max": "Highest SMDS Sm (%)",
-    "human_ci_gf": "Human 95 % CI (gf)",
+    "human_ci_gf": "Human bootstrap interval (gf)",
     "ci_low_gf": "95 % CI from (gf)",
     "ci_high_gf": "95 % CI to (gf)",
     # the design (smds build-fis)

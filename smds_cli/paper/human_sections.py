@@ -16,6 +16,7 @@ from smds_cli.output.tables import display, displayed, grid, to_markdown
 from smds_cli.paper.layouts import design_layouts
 from smds_cli.paper.report import Report, add_section, agree
 from smds_cli.trials.analysis import Analysis, AnalysisOptions, analyse_trial_set, write_analysis
+from smds_cli.trials.bootstrap import LOWEST14_INTERVAL_NOTE
 from smds_cli.trials.human_table import read_human_table
 from smds_cli.trials.margins import safety_margin_pct
 from smds_cli.trials.optimum import OptimumOptions, noise_sensitivity, point_optima
@@ -90,7 +91,7 @@ def estimators(report: Report, analysis: Analysis) -> None:
         {
             "weight (gf)": [display(w) for w in analysis.optimum["weight_gf"]],
             "CoF": [display(c, 2) for c in analysis.optimum["cof"]],
-            "lowest-14 (gf) [95 % interval]": _intervals(analysis.optimum),
+            "lowest-14 (gf) [bootstrap spread]": _intervals(analysis.optimum),
             "20th percentile (gf) [95 % interval]": _intervals(robust),
         }
     )
@@ -99,7 +100,9 @@ def estimators(report: Report, analysis: Analysis) -> None:
         report.figures[f"demo_{row.estimator}_max_move_gf_at_noise_{row.noise_gf:g}"] = float(row.max_move_gf)
     text = (
         f"Each interval is a cluster bootstrap over the subjects ({RESAMPLES} resamples, seed {SEED}; "
-        "expanded percentile interval): see the README's section on the bootstrap. The noise table adds "
+        "expanded percentile interval): see the README's section on the bootstrap. The quantile "
+        "estimator's intervals are close to 95 % ones; " + LOWEST14_INTERVAL_NOTE + ": read them as the resampling "
+        "spread. The noise table adds "
         "N(0, noise) to every margin, 20 draws, and measures how far each point's optimum moves."
     )
     shown = displayed(noise, {"noise_gf": 1, "mean_move_gf": 2, "max_move_gf": 2})

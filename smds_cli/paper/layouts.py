@@ -86,7 +86,7 @@ def _interval_text(low: float, high: float, decimals: int = 0) -> str:
 
 def table9_layout(comparison: Comparison) -> pd.DataFrame:
     """Table 9: rows Human and SMDS for Sm and Sm%, one column per point (weight / CoF); with
-    intervals in the human table, a row of each point's 95 % interval under each Human row."""
+    intervals in the human table, a row of each point's bootstrap interval under each Human row."""
     points = comparison.points
     columns = [f"{display(w)} gf / {display(c, 2)}" for w, c in zip(points["weight_gf"], points["cof"])]
     data = []
@@ -99,7 +99,7 @@ def table9_layout(comparison: Comparison) -> pd.DataFrame:
             data.append(
                 {
                     "quantity": quantity,
-                    "source": "Human 95 % CI",
+                    "source": "Human bootstrap interval",
                     **dict(zip(columns, (_interval_text(*b) for b in bounds))),
                 }
             )

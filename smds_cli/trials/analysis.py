@@ -15,6 +15,7 @@ import pandas as pd
 
 from smds_cli.errors import TrialRejected, TrialSetError
 from smds_cli.files import output_folder, write_csv_atomic
+from smds_cli.trials.bootstrap import interval_note
 from smds_cli.trials.logs import read_log
 from smds_cli.trials.manifest import BAD_ROW_STATUS, MANIFEST_COLUMNS, read_manifest
 from smds_cli.trials.optimum import point_optima, subject_figures
@@ -47,6 +48,12 @@ class Analysis:
     def rejected(self) -> pd.DataFrame:
         """The trials without a usable margin: rejected ones and implausible ones."""
         return self.trials[~self.trials["status"].isin(["ok", "saturated"])]
+
+    @property
+    def notes(self) -> list[str]:
+        """What to tell the reader about the optimum table beyond the trials (the intervals')."""
+        note = interval_note(self.options.estimator, self.options.bootstrap)
+        return [] if note is None else [note]
 
     @property
     def warnings(self) -> pd.DataFrame:

@@ -25,6 +25,20 @@ from scipy.stats import norm, t
 
 from smds_cli.trials.margins import harrell_davis_weights, round_half_away
 
+LOWEST14_INTERVAL_NOTE = (
+    "the lowest-14 average's bootstrap intervals are not 95 % intervals: a resample repeats "
+    "people, so it has fewer distinct margins and its lowest 14 reach higher; on simulated points "
+    "they held the estimator's mean only 59-68 % of the time (the quantile estimator's 92-95 %; "
+    "README, benchmarks/bench_bootstrap.py)"
+)
+
+
+def interval_note(estimator: str, resamples: int) -> str | None:
+    """What a reader of the intervals must know, or None: the lowest-14 average's undercover."""
+    if not resamples or estimator != "lowest14":
+        return None
+    return LOWEST14_INTERVAL_NOTE + ": read them as the resampling spread, or use --estimator quantile"
+
 
 def subject_counts(n_subjects: int, resamples: int, seed: int) -> np.ndarray:
     """Step 1: (resamples, subjects) counts of a draw of ``n_subjects`` with replacement."""

@@ -24,6 +24,9 @@ OPTIMUM_COLUMNS = HUMAN_COLUMNS + ["n_saturated", "n_rejected", "note"]
 SUBJECT_COLUMNS = ["weight_gf", "cof", "subject", "n", "mean_sm_gf", "sd_sm_gf", "min_sm_gf", "max_sm_gf"]
 
 
+MIN_RESAMPLES = 100  # below this a 95 % interval's ends rest on one or two resamples
+
+
 @dataclass(frozen=True)
 class OptimumOptions:
     """How a point's margins are reduced; the defaults are the paper's (Table 2).
@@ -51,6 +54,11 @@ def check_optimum_options(options: OptimumOptions) -> None:
     check_settings(options, TrialSetError, ("resolution_gf",), {"lowest": 1, "bootstrap": 0, "seed": 0})
     if options.estimator not in ESTIMATORS:
         raise TrialSetError(f"estimator must be one of {', '.join(ESTIMATORS)}, but got {options.estimator!r}")
+    if 0 < options.bootstrap < MIN_RESAMPLES:
+        raise TrialSetError(
+            f"bootstrap must be 0 (off) or at least {MIN_RESAMPLES} resamples (1000 is usual): a "
+            f"{options.confidence:.0%} interval's ends are quantiles of the resamples, but got {options.bootstrap}"
+        )
     for name in ("quantile", "confidence"):
         value = getattr(options, name)
         if not 0 < value < 1:

@@ -47,7 +47,7 @@ def test_build_fis_end_to_end_from_the_demo_analysis(run, tmp_path, demo_analysi
         assert title in result.stdout
     compared = run("compare", "--human", demo_analysis / "optimum.csv", "--fis", system)
     assert compared.exit_code == 0, compared.output
-    assert "Human 95 % CI (gf)" in compared.stdout
+    assert "Human bootstrap interval (gf)" in compared.stdout
     shown = run("fis", "show", tmp_path / "built.fis")
     assert shown.exit_code == 0
     loop = run("simulate", "--fis", system, "--mode", "grasp", "--cof", "0.3")

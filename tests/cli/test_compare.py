@@ -30,6 +30,6 @@ def test_compare_shows_intervals_when_the_table_has_them(run, tmp_path):
         "300,0.55,ok,70,70,46,17,42.4,85.1\n500,0.07,OL,70,0,,,,\n"
     )
     wide = run("compare", "--human", table, "--format", "markdown")
-    assert wide.exit_code == 0 and "| Sm (gf) | Human 95 % CI | 42-85 |" in wide.stdout
+    assert wide.exit_code == 0 and "| Sm (gf) | Human bootstrap interval | 42-85 |" in wide.stdout
     terminal = run("compare", "--human", table)
     assert "42.4-85.1" in terminal.stdout

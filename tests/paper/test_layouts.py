@@ -17,7 +17,7 @@ def test_table9_shows_intervals_under_the_human_rows(paper_system):
     human = read_human_table(dataset_path("paper", "human_optimum.csv"))
     with_ci = human.assign(ci_low_gf=human["sm_gf"] - 4, ci_high_gf=human["sm_gf"] + 6)
     layout = table9_layout(compare(paper_system, with_ci))
-    assert layout["source"].tolist() == ["Human", "Human 95 % CI", "SMDS"] * 2
+    assert layout["source"].tolist() == ["Human", "Human bootstrap interval", "SMDS"] * 2
     assert layout.iloc[1, 2] == "29-39"  # 300 gf / 0.75: 33 - 4 to 33 + 6 gf
     shown = points_layout(compare(paper_system, with_ci))
     assert shown["human_ci_gf"].iloc[0] == "29.0-39.0"

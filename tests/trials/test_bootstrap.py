@@ -8,10 +8,12 @@ import pytest
 from scipy.stats import norm
 
 from smds_cli.datasets import dataset_path
+from smds_cli.errors import TrialSetError
 from smds_cli.trials.analysis import analyse_trial_set
 from smds_cli.trials.bootstrap import (
     interval,
     interval_levels,
+    interval_note,
     lowest_average_resamples,
     point_intervals,
     quantile_resamples,
@@ -79,6 +81,30 @@ def test_coverage_of_a_known_quantile(between_sd, least):
         low, high = interval(quantile_resamples(margins, subject, counts, 0.2), 0.95, SUBJECTS)
         held += low <= truth <= high
     assert least <= held / 1000 <= 0.971
+
+
+def test_lowest14_intervals_undercover_as_the_note_says():
+    # The lowest-14 average has no population value; the truth is its own mean over 2000
+    # points. Resamples repeat people, so their lowest 14 distinct values reach higher: the
+    # intervals hold that mean far less than 95 % of the time (59-68 % over 2000 points,
+    # benchmarks/bench_bootstrap.py), and the note that analyze prints says so.
+    rng = np.random.default_rng(3)
+    truth = np.mean([lowest_weighted_average(clustered_margins(rng, 0.0, 10.0)[0]).average_gf for _ in range(2000)])
+    held = 0
+    for repetition in range(300):
+        margins, subject = clustered_margins(rng, 0.0, 10.0)
+        low, high = interval(
+            lowest_average_resamples(margins, subject, subject_counts(SUBJECTS, 400, repetition)), 0.95, SUBJECTS
+        )
+        held += low <= truth <= high
+    assert 0.5 <= held / 300 <= 0.8
+    assert "59-68 %" in interval_note("lowest14", 1000) and interval_note("quantile", 1000) is None
+    assert interval_note("lowest14", 0) is None
+
+
+def test_too_few_resamples_are_refused():
+    with pytest.raises(TrialSetError, match="at least 100 resamples"):
+        OptimumOptions(bootstrap=5)
 
 
 @pytest.fixture(scope="module")
