@@ -32,7 +32,7 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import savgol_coeffs, savgol_filter
+from scipy.signal import savgol_coeffs
 
 from smds_cli.trials.baseline import NOISE_FLOOR_GF
 
@@ -209,21 +209,36 @@ def onset_s(time_s: np.ndarray, force: np.ndarray, stop: int, baseline: int, rat
     return refined_onset(time_s, force, crossing, peak)
 
 
+@functools.lru_cache(maxsize=64)
+def _peak_rate_weights(rate_hz: float, window: int) -> tuple[np.ndarray, np.ndarray]:
+    """The interior kernel (convolution order) and the first half window's rows: a quadratic
+    fitted to a window's samples, its slope at each sample (times 1 / dt)."""
+    interior = savgol_coeffs(window, PEAK_RATE_ORDER, deriv=1, delta=1.0 / rate_hz, use="conv")
+    time_s = np.arange(window) / rate_hz
+    vandermonde = np.vander(time_s, PEAK_RATE_ORDER + 1, increasing=True)
+    powers = np.vander(time_s[: window // 2], PEAK_RATE_ORDER, increasing=True) * np.arange(1, PEAK_RATE_ORDER + 1)
+    slope_rows = np.hstack([np.zeros((window // 2, 1)), powers])  # d/dt of sum c_k t^k
+    return interior, slope_rows @ np.linalg.pinv(vandermonde)
+
+
 def peak_rate_gfs(force_gf: np.ndarray, time_s: np.ndarray, rate_hz: float, from_s: float, to_s: float) -> float:
     """The largest rate of a force between two times (NaN if either is unknown or too few samples
     lie between), fitted to those samples alone: a local quadratic's slope over the
-    Savitzky-Golay window, one-sided at the two ends. So the kinks at the ends (the onset, the
-    load levelling off at lift-off) never enter a window, where the order-3 rate overshoots a
-    ramp's start by 6 %, and a rate still rising at lift-off is read there, not half a window
-    before."""
+    Savitzky-Golay window, one-sided at the two ends (as scipy's savgol_filter mode="interp").
+    So the kinks at the ends (the onset, the load levelling off at lift-off) never enter a
+    window, where the order-3 rate overshoots a ramp's start by 6 %, and a rate still rising at
+    lift-off is read there, not half a window before."""
     if not (np.isfinite(from_s) and np.isfinite(to_s)):
         return float("nan")
     segment = force_gf[int(np.searchsorted(time_s, from_s)) : int(np.searchsorted(time_s, to_s, side="right"))]
     window = min(sg_window(rate_hz), segment.size - (1 - segment.size % 2))  # odd, within the segment
     if window <= PEAK_RATE_ORDER:
         return float("nan")
-    rate = savgol_filter(segment, window, PEAK_RATE_ORDER, deriv=1, delta=1.0 / rate_hz, mode="interp")
-    return float(np.max(rate))
+    interior, first_rows = _peak_rate_weights(float(f"{rate_hz:.6g}"), window)
+    start_rates = first_rows @ segment[:window]
+    end_rates = -(first_rows @ segment[-window:][::-1])  # the mirror image: time runs backwards
+    inner = np.convolve(segment, interior, mode="valid")
+    return float(max(start_rates.max(), end_rates.max(), inner.max()))
 
 
 def timing_events(forces: Forces) -> dict[str, float]:

@@ -3,8 +3,9 @@ formulas (tests/trials/shapes.py): contacts and load start within 10 ms, peak ra
 
 import numpy as np
 import pytest
+from scipy.signal import savgol_filter
 
-from smds_cli.trials.events import force_rate
+from smds_cli.trials.events import force_rate, peak_rate_gfs, sg_window
 from smds_cli.trials.trial import AnalysisOptions, analyse_log
 
 from .shapes import event_trace, onsets, sample, truths
@@ -82,3 +83,17 @@ def test_force_rate_is_exact_on_cubics():
     rate = force_rate(values, 500.0)
     inner = slice(20, -20)
     assert np.allclose(rate[inner], (40.0 - 180.0 * time_s + 180.0 * time_s**2)[inner], atol=1e-6)
+
+
+@pytest.mark.parametrize("rate_hz", [100.0, 500.0, 1000.0])
+@pytest.mark.parametrize("samples", [3, 6, 7, 40, 61, 62, 63, 500])
+def test_peak_rate_equals_scipys_savgol_filter_with_fitted_edges(rate_hz, samples):
+    # Truth: another implementation, scipy.signal.savgol_filter(order 2, deriv 1, mode="interp"),
+    # on the same samples (the window shrinks to the segment when it is shorter).
+    rng = np.random.default_rng(samples)
+    time_s = np.arange(samples) / rate_hz
+    force = np.cumsum(rng.normal(1.0, 1.0, samples)) * 40.0
+    window = min(sg_window(rate_hz), samples - (1 - samples % 2))
+    expected = savgol_filter(force, window, 2, deriv=1, delta=1.0 / rate_hz, mode="interp").max()
+    assert peak_rate_gfs(force, time_s, rate_hz, -1.0, 1e9) == pytest.approx(expected, rel=1e-10)
+    assert np.isnan(peak_rate_gfs(force, time_s, rate_hz, float("nan"), 1e9))
