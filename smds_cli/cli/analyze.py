@@ -34,7 +34,7 @@ HoldOption = Annotated[
     float, typer.Option(help="Seconds the object must stay up after lift-off: its in-air level and static hold.")
 ]
 ToleranceOption = Annotated[
-    float, typer.Option(help="A base falling short of the nominal weight by more than this share is no lift-off.")
+    float, typer.Option(help="A base falling this share or more short of the nominal weight is no lift-off.")
 ]
 KeepOption = Annotated[
     bool, typer.Option("--keep-implausible", help="Let trials with a margin below zero beyond its error count.")

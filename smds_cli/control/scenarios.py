@@ -100,7 +100,7 @@ MAX_STEPS = 100_000  # control steps before the hand gives up: a bound on any ep
 LIMITS: dict[str, tuple[float, float, bool, bool, str]] = {
     "weight_gf": (0, math.inf, False, False, "positive weights"),
     "cof": (0, 2, False, True, "CoFs in (0, 2]"),
-    "crush_ratio": (0, math.inf, False, False, "positive ratios"),
+    "crush_ratio": (1, math.inf, False, False, "ratios above 1 (a crush limit above the slip grip)"),
     "grip_limit_gf": (0, math.inf, False, False, "a positive force"),
     "initial_grip_gf": (0, math.inf, False, False, "a positive force"),
     "step_s": (0.001, 10, True, True, "a control step from 0.001 to 10 s"),

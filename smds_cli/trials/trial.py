@@ -28,6 +28,7 @@ WeightSource = Literal["nominal", "measured"]
 GRIP_HALF_WIDTH_S = 0.025  # the grip's local fit at lift-off spans at most this either side
 NEAR_LIMIT_SHARE = 0.97  # a grip reading this close to the limit before lift-off is warned of
 WEIGHT_WARNING_SHARE = 0.02  # a measured weight this far from the nominal one is warned of
+SHORT_SD = 3.0  # a drop this many standard errors above the tolerance's bound still counts as short
 IMPLAUSIBLE_SD = 4.0  # a margin below -(this many errors + the resolution) is implausible
 HOLD_END_GAP_S = 0.1  # the static hold ends this long before the object is put down
 
@@ -55,7 +56,7 @@ RESULT_COLUMNS = [
 class AnalysisOptions(OptimumOptions):
     """The analysis's choices, per trial and (inherited) per point; the defaults are the paper's.
 
-    ``weight_tolerance``: a base that falls by more than this share short of the nominal weight
+    ``weight_tolerance``: a base that falls this share or more short of the nominal weight
     never lifted the object (``no_liftoff``). ``keep_implausible``: let ``implausible`` trials
     into their point's optimum.
     """
@@ -103,12 +104,20 @@ def _channel_noise(channels: np.ndarray, baseline: int, baseline_s: float) -> di
     return dict(zip(("thumb", "index", "base"), (float(n) for n in noise)))
 
 
-def _weight_check(measured: float, weight_gf: float, tolerance: float, warnings: list[str]) -> None:
-    """A base that fell well short of the weight never lifted it; a smaller mismatch is warned of."""
-    if measured < (1.0 - tolerance) * weight_gf:
+def _level_error_gf(noise_gf: float, baseline: int, held: float) -> float:
+    """The standard error of the measured weight: the difference of two medians (the rest level
+    over ``baseline`` samples, the in-air level over ``held``), each sqrt(pi / 2) sigma / sqrt(n)."""
+    return float(noise_gf * np.sqrt(np.pi / 2.0) * np.sqrt(1.0 / max(baseline, 1) + 1.0 / max(held, 1.0)))
+
+
+def _weight_check(measured: float, error_gf: float, weight_gf: float, tolerance: float, warnings: list[str]) -> None:
+    """A base that fell short of the weight by the tolerance or more never lifted it; a drop
+    within ``SHORT_SD`` standard errors (``error_gf``) of that bound counts as short too, so a
+    drop of exactly 90 % is no lift whatever the noise. A smaller mismatch is warned of."""
+    if measured < (1.0 - tolerance) * weight_gf + SHORT_SD * error_gf:
         raise TrialRejected(
             "no_liftoff",
-            f"the base fell by {measured:.1f} gf, more than {tolerance:.0%} short of the nominal weight "
+            f"the base fell by {measured:.1f} gf, {tolerance:.0%} or more short of the nominal weight "
             f"{weight_gf:g} gf: the object was not lifted (a partial lift or a slip)",
         )
     if abs(measured - weight_gf) > WEIGHT_WARNING_SHARE * weight_gf:
@@ -230,7 +239,9 @@ def measure_trial(
     clean = _clean_channels(channels, baseline, noise, warnings)
     liftoff = detect_liftoff(log.time_s, clean[2], options.baseline_s, options.hold_s, True, noise["base"])
     measured = liftoff.weight_measured_gf
-    _weight_check(measured, weight_gf, options.weight_tolerance, warnings)
+    held = options.hold_s * (log.time_s.size - 1) / float(log.time_s[-1] - log.time_s[0])
+    error_gf = _level_error_gf(liftoff.noise_gf, baseline, held)
+    _weight_check(measured, error_gf, weight_gf, options.weight_tolerance, warnings)
     forces = _tared_forces(log, clean, baseline, liftoff, options.grip)
     grip = _grip_at_liftoff(forces, liftoff, noise, options.grip)
     weight = weight_gf if options.weight_source == "nominal" else measured

@@ -56,7 +56,7 @@ def test_analyze_summarises_warnings_and_takes_the_new_options(run, tmp_path):
     assert "warning: 5 trial(s), first w300_mu0.55_E01_r1: weight: the base measured" in result.stderr
     strict = run("analyze", trial_set, "--out", tmp_path / "out", "--weight-tolerance", "0.01")
     assert strict.exit_code == 1 and "no trial could be analysed" in strict.stderr
-    assert "more than 1% short of the nominal weight 310 gf" in strict.stderr
+    assert "1% or more short of the nominal weight 310 gf" in strict.stderr
     manifest["weight_gf"], manifest["cof"] = 300.0, 1e-300
     manifest.to_csv(trial_set / "trials.csv", index=False)
     implausible = run("analyze", trial_set, "--out", tmp_path / "out", "--format", "csv")

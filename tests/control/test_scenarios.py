@@ -83,6 +83,7 @@ def test_a_file_changes_what_it_names(tmp_path):
         ({"max_time_s": 3000, "step_s": 0.01}, "key 'max_time_s': at most 100000 control steps"),
         ({"step_s": "fast"}, "key 'step_s': expected a number, but got \"fast\""),
         ({"weight_gf": {"uniform": [900, 300]}}, "key 'weight_gf': uniform needs low <= high"),
+        ({"crush_ratio": {"uniform": [0.5, 0.9]}}, "key 'crush_ratio': expected ratios above 1 (a crush limit"),
     ],
 )
 def test_bad_files_are_one_line_naming_the_key(tmp_path, data, message):

@@ -70,19 +70,20 @@ def test_put_down_after_the_hold_is_ok():
     assert result["status"] == "ok" and result["sm_gf"] == pytest.approx(45.0, abs=2.0)
 
 
-@pytest.mark.parametrize("share", [0.6, 0.88])
-def test_a_partial_lift_is_no_liftoff_with_both_numbers(share):
-    # The fingers slip: the load rises to only 60 % (88 %) of the weight and stays there. (90 %
-    # is the tolerance itself: not "more than 10 % short", and noise decides it either way.)
+@pytest.mark.parametrize("seed", range(12))
+@pytest.mark.parametrize("share", [0.6, 0.9])
+def test_a_partial_lift_is_no_liftoff_with_both_numbers(share, seed):
+    # The fingers slip: the load rises to only 60 % (90 %: the tolerance itself, which noise must
+    # not decide either way) of the weight and stays there; without noise and with 0.5 gf.
     load = Profile("minjerk", 0.45, 0.8, share * 300.0)
     grip = Profile("minjerk", 0.4, 0.9, 400.0)
-    log = sample(Trace(load, grip, grip, 300.0), 1000, 2.0, 0.5, seed=3)
+    log = sample(Trace(load, grip, grip, 300.0), 1000, 2.0, 0.5 if seed else 0.0, seed=seed)
     with pytest.raises(TrialRejected) as rejected:
         analyse_log(log, 300.0, 0.55)
     assert rejected.value.status == "no_liftoff"
     fell = float(re.search(r"the base fell by ([0-9.]+) gf", rejected.value.reason).group(1))
     assert fell == pytest.approx(share * 300.0, abs=1.0)
-    assert "more than 10% short of the nominal weight 300 gf" in rejected.value.reason
+    assert "10% or more short of the nominal weight 300 gf" in rejected.value.reason
 
 
 def test_a_negative_margin_beyond_the_error_is_implausible():
