@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from smds_cli.cli.app import handle_errors
-from smds_cli.cli.console import PlotKind, consoles, progress_bar
+from smds_cli.cli.console import GripChoice, PlotKind, consoles, progress_bar
 from smds_cli.paper.plot_command import draw
 from smds_cli.paper.reproduce import reproduce
 
@@ -62,12 +62,16 @@ def plot(
         Path | None,
         typer.Option(help="benchmark: a CSV from smds benchmark --episodes-out (default: run the default benchmark)."),
     ] = None,
+    baseline_s: Annotated[float | None, typer.Option(help="trial/margins: as smds analyze's (default 0.2 s).")] = None,
+    hold_s: Annotated[float | None, typer.Option(help="trial/margins: as smds analyze's (default 0.2 s).")] = None,
+    grip: Annotated[GripChoice | None, typer.Option(help="trial/margins: as smds analyze's (default mean).")] = None,
 ) -> None:
     """Draw one figure from a fuzzy system, a simulation CSV, a trial set or a benchmark run.
 
     Each kind takes only its own options (memberships: --fis --variable; surface, heatmap:
     --fis; loop: --fis --series --quantity; comparison: --fis --human --quantity; trial:
-    --trials --trial-id; margins: --trials --weight-gf --cof; benchmark: --episodes).
+    --trials --trial-id; margins: --trials --weight-gf --cof; benchmark: --episodes; trial and
+    margins also --baseline-s --hold-s --grip, analysed as smds analyze does).
 
     Example: smds plot surface --fis paper --out surface.png
     """
@@ -84,5 +88,8 @@ def plot(
         weight_gf=weight_gf,
         cof=cof,
         episodes=episodes,
+        baseline_s=baseline_s,
+        hold_s=hold_s,
+        grip=None if grip is None else grip.value,
     ):
         consoles.err.print(f"wrote {path}", markup=False)

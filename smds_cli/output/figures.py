@@ -157,6 +157,25 @@ def _trial_events(ax, values: dict) -> None:
             )
 
 
+def _trial_rates_and_hold(ax, measures: TrialMeasures) -> None:
+    """The instants of peak grip and load rate as markers on their curves, and the static hold
+    as a shaded span with its mean grip."""
+    values, forces = measures.values, measures.forces
+    for name, force, marker in (("grip", forces.grip_gf, "^"), ("load", forces.load_gf, "v")):
+        when, rate = values.get(f"peak_{name}_rate_time_s", np.nan), values.get(f"peak_{name}_rate_gfs", np.nan)
+        if np.isfinite(when):
+            level = float(np.interp(when, forces.time_s, force))
+            label = f"peak {name} rate {rate:.0f} gf/s at {when:.3f} s"
+            ax.plot([when], [level], marker, color="0.2", markersize=6, linestyle="none", label=label)
+    start, end = measures.hold_window_s
+    if np.isfinite(start) and end > start:
+        ax.axvspan(start, end, color="tab:purple", alpha=0.10, label=f"static hold {start:.2f}-{end:.2f} s")
+        hold = values.get("hold_grip_gf", np.nan)
+        if np.isfinite(hold):
+            label = f"hold grip {hold:.1f} gf (hold Sm {values['hold_sm_gf']:.1f} gf)"
+            ax.plot([start, end], [hold, hold], color="tab:purple", linewidth=2.5, label=label)
+
+
 def _trial_margin(ax, measures: TrialMeasures) -> None:
     """Lift-off, the slip force W / (2 mu) (eq. 3), F_nm at lift-off and the margin between (eq. 5)."""
     values, liftoff_s = measures.values, measures.liftoff.time_s
@@ -188,10 +207,11 @@ def _trial_margin(ax, measures: TrialMeasures) -> None:
 
 def plot_trial(log: TrialLog, measures: TrialMeasures | None = None, ax=None, title: str | None = None):
     """A trial's forces: both digits' grip (the index dashed, so neither hides the other) and the
-    load the fingers carry, tared; with ``measures`` the contacts, load start, lift-off, the slip
-    force W / (2 mu), F_nm at lift-off and the margin Sm between them. Without (a trial the
+    load the fingers carry, tared; with ``measures`` the contacts, load start, the peak grip and
+    load rates, lift-off, the slip force W / (2 mu), F_nm at lift-off and the margin Sm between
+    them, and the static hold with its grip. Without (a trial the
     analysis rejects) the raw readings, grips and base."""
-    ax = _axes(ax, size=(7.5, 4.5))
+    ax = _axes(ax, size=(10.5, 4.5))
     if measures is None:
         ax.plot(log.time_s, log.grip_thumb_gf, label="grip, thumb", linewidth=1.4)
         ax.plot(log.time_s, log.grip_index_gf, label="grip, index", linewidth=1.2, linestyle="--")
@@ -202,11 +222,12 @@ def plot_trial(log: TrialLog, measures: TrialMeasures | None = None, ax=None, ti
         ax.plot(forces.time_s, forces.index_gf, label="grip, index", linewidth=1.2, linestyle="--")
         ax.plot(forces.time_s, forces.load_gf, label="load (weight off the base)", linewidth=1.2)
         _trial_events(ax, measures.values)
+        _trial_rates_and_hold(ax, measures)
         _trial_margin(ax, measures)
     ax.set_xlabel("Time (s)")
     ax.set_ylabel("Force (gf)")
     ax.set_title(title or "Grip-lift trial", fontsize=9)
-    ax.legend(fontsize=7, frameon=False, loc="upper left")
+    ax.legend(fontsize=7, frameon=False, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # beside, not over, the lines
     ax.grid(alpha=0.3)
     return ax
 

@@ -32,12 +32,14 @@ from smds_cli.trials.analysis import analyse_trial_set
 from smds_cli.trials.human_table import read_human_table
 from smds_cli.trials.logs import read_log
 from smds_cli.trials.manifest import read_manifest
-from smds_cli.trials.trial import measure_trial
+from smds_cli.trials.trial import AnalysisOptions, measure_trial
 
 PlotKind = Literal["memberships", "surface", "heatmap", "loop", "comparison", "trial", "margins", "benchmark"]
 
 
 FIGURE_SUFFIXES = ("png", "svg", "pdf")
+
+ANALYSIS_OPTIONS = ("baseline_s", "hold_s", "grip")  # as smds analyze's, so a figure shows what it measured
 
 # The options each kind uses; giving another is an error, not silently ignored.
 KIND_OPTIONS: dict[str, tuple[str, ...]] = {
@@ -46,8 +48,8 @@ KIND_OPTIONS: dict[str, tuple[str, ...]] = {
     "heatmap": ("fis",),
     "loop": ("fis", "series", "quantity"),
     "comparison": ("fis", "human", "quantity"),
-    "trial": ("trials", "trial_id"),
-    "margins": ("trials", "weight_gf", "cof"),
+    "trial": ("trials", "trial_id", *ANALYSIS_OPTIONS),
+    "margins": ("trials", "weight_gf", "cof", *ANALYSIS_OPTIONS),
     "benchmark": ("episodes",),
 }
 
@@ -87,13 +89,15 @@ def _series(path: Path | None, fis: str) -> pd.DataFrame:
     return numbers
 
 
-def _margins(trials: Path | None, weight_gf: float | None, cof: float | None) -> tuple[np.ndarray, str]:
+def _margins(
+    trials: Path | None, weight_gf: float | None, cof: float | None, options: AnalysisOptions
+) -> tuple[np.ndarray, str]:
     if trials is None:
         table = table1_margins()
         return table["sm_gf"].to_numpy(), "Table 1: 300 gf, mu_s 0.55"
     if (weight_gf is None) != (cof is None):
         raise InputDataError("--weight-gf and --cof name a point together: give both, or neither for the first")
-    analysis = analyse_trial_set(trials)
+    analysis = analyse_trial_set(trials, options)
     ok = analysis.trials[analysis.trials["status"] == "ok"]
     if ok.empty:
         raise InputDataError(f"{trials}: no trial gave a margin (see smds analyze for the reasons)")
@@ -121,7 +125,7 @@ def _benchmark(episodes: Path | None) -> tuple[pd.DataFrame, pd.DataFrame, list[
     return summarise(table), summarise(table, by_band=True), labels
 
 
-def _trial_figure(trials: Path | None, trial_id: str | None):
+def _trial_figure(trials: Path | None, trial_id: str | None, options: AnalysisOptions):
     """One trial drawn with its events and margin, or, if the analysis rejects it, its raw
     readings with the reason in the title (a log that cannot be read is a one-line error)."""
     folder = Path(trials) if trials is not None else dataset_path("demo")
@@ -135,7 +139,7 @@ def _trial_figure(trials: Path | None, trial_id: str | None):
     row = rows.iloc[0]
     log = read_log(folder / row["file"])
     try:
-        measures = measure_trial(log, row["weight_gf"], row["cof"])
+        measures = measure_trial(log, row["weight_gf"], row["cof"], options)
     except TrialRejected as rejected:
         title = f"Trial {row['trial_id']}: {rejected.status}: {rejected.reason}"
         return plot_trial(log, None, title="\n".join(textwrap.wrap(title, 95)))
@@ -159,12 +163,16 @@ def draw(
     weight_gf: float | None = None,
     cof: float | None = None,
     episodes: Path | None = None,
+    baseline_s: float | None = None,
+    hold_s: float | None = None,
+    grip: str | None = None,
 ) -> list[Path]:
     """Draw ``kind`` and write it to ``out``; memberships of every variable go to one file each.
-    Options the kind does not use must be None (KIND_OPTIONS); ``fis`` defaults to ``paper``
-    and ``quantity`` to ``sm_gf``."""
+    Options the kind does not use must be None (KIND_OPTIONS); ``fis`` defaults to ``paper``,
+    ``quantity`` to ``sm_gf`` and the trial analysis's options to smds analyze's defaults."""
     given = dict(fis=fis, variable=variable, series=series, quantity=quantity, human=human, trials=trials,
-                 trial_id=trial_id, weight_gf=weight_gf, cof=cof, episodes=episodes)  # fmt: skip
+                 trial_id=trial_id, weight_gf=weight_gf, cof=cof, episodes=episodes, baseline_s=baseline_s,
+                 hold_s=hold_s, grip=grip)  # fmt: skip
     if kind not in KIND_OPTIONS:
         raise InputDataError(f"expected a plot kind in {', '.join(KIND_OPTIONS)}, but got {kind!r}")
     unused = [name for name, value in given.items() if value is not None and name not in KIND_OPTIONS[kind]]
@@ -172,13 +180,14 @@ def draw(
         raise InputDataError(f"--{unused[0].replace('_', '-')}: not used by plot {kind}")
     if (quantity or "sm_gf") not in ("sm_gf", "sm_pct"):
         raise InputDataError(f"--quantity: expected sm_gf or sm_pct, but got {quantity!r}")
-    return _draw(
-        kind, check_figure_path(Path(out)), **{**given, "fis": fis or "paper", "quantity": quantity or "sm_gf"}
-    )
+    analysis = AnalysisOptions(**{name: given[name] for name in ANALYSIS_OPTIONS if given[name] is not None})
+    rest = {name: value for name, value in given.items() if name not in ANALYSIS_OPTIONS}
+    defaults = {"fis": fis or "paper", "quantity": quantity or "sm_gf", "analysis": analysis}
+    return _draw(kind, check_figure_path(Path(out)), **{**rest, **defaults})
 
 
 def _draw(kind: str, out: Path, fis: str, variable, series, quantity: str, human, trials, trial_id, weight_gf, cof,
-          episodes) -> list[Path]:  # fmt: skip
+          episodes, analysis: AnalysisOptions) -> list[Path]:  # fmt: skip
     if kind == "memberships":
         system = load_fis(fis)
         variables = [v for v in system.inputs + system.outputs if variable in (None, v.name)]
@@ -196,9 +205,9 @@ def _draw(kind: str, out: Path, fis: str, variable, series, quantity: str, human
         table = read_human_table(human if human is not None else dataset_path("paper", "human_optimum.csv"))
         return [save(plot_comparison(compare(load_fis(fis), table).points, quantity), out)]
     if kind == "trial":
-        return [save(_trial_figure(trials, trial_id), out)]
+        return [save(_trial_figure(trials, trial_id, analysis), out)]
     if kind == "benchmark":
         summary, bands, shown = _benchmark(episodes)
         return [save(plot_benchmark(summary, bands, shown)[0], out)]
-    margins, title = _margins(trials, weight_gf, cof)
+    margins, title = _margins(trials, weight_gf, cof, analysis)
     return [save(plot_margin_distribution(margins, title=title), out)]

@@ -83,7 +83,9 @@ TIMING_COLUMNS = [
     "preload_s",
     "loading_s",
     "peak_grip_rate_gfs",
+    "peak_grip_rate_time_s",
     "peak_load_rate_gfs",
+    "peak_load_rate_time_s",
 ]
 
 
@@ -221,31 +223,39 @@ def _peak_rate_weights(rate_hz: float, window: int) -> tuple[np.ndarray, np.ndar
     return interior, slope_rows @ np.linalg.pinv(vandermonde)
 
 
-def peak_rate_gfs(force_gf: np.ndarray, time_s: np.ndarray, rate_hz: float, from_s: float, to_s: float) -> float:
-    """The largest rate of a force between two times (NaN if either is unknown or too few samples
-    lie between), fitted to those samples alone: a local quadratic's slope over the
+def peak_rate(
+    force_gf: np.ndarray, time_s: np.ndarray, rate_hz: float, from_s: float, to_s: float
+) -> tuple[float, float]:
+    """The largest rate (gf/s) of a force between two times and when it occurs (NaN, NaN if either
+    time is unknown or too few samples lie between), fitted to those samples alone: a local quadratic's slope over the
     Savitzky-Golay window, one-sided at the two ends (as scipy's savgol_filter mode="interp").
     So the kinks at the ends (the onset, the load levelling off at lift-off) never enter a
     window, where the order-3 rate overshoots a ramp's start by 6 %, and a rate still rising at
     lift-off is read there, not half a window before."""
     if not (np.isfinite(from_s) and np.isfinite(to_s)):
-        return float("nan")
-    segment = force_gf[int(np.searchsorted(time_s, from_s)) : int(np.searchsorted(time_s, to_s, side="right"))]
+        return float("nan"), float("nan")
+    first = int(np.searchsorted(time_s, from_s))
+    segment = force_gf[first : int(np.searchsorted(time_s, to_s, side="right"))]
     window = min(sg_window(rate_hz), segment.size - (1 - segment.size % 2))  # odd, within the segment
     if window <= PEAK_RATE_ORDER:
-        return float("nan")
+        return float("nan"), float("nan")
     interior, first_rows = _peak_rate_weights(float(f"{rate_hz:.6g}"), window)
-    start_rates = first_rows @ segment[:window]
-    end_rates = -(first_rows @ segment[-window:][::-1])  # the mirror image: time runs backwards
-    inner = np.convolve(segment, interior, mode="valid")
-    return float(max(start_rates.max(), end_rates.max(), inner.max()))
+    rates = np.concatenate(
+        (
+            first_rows @ segment[:window],
+            np.convolve(segment, interior, mode="valid"),
+            -(first_rows @ segment[-window:][::-1])[::-1],  # the mirror image: time runs backwards
+        )
+    )
+    peak = int(np.argmax(rates))
+    return float(rates[peak]), float(time_s[first + peak])
 
 
 def timing_events(forces: Forces) -> dict[str, float]:
     """The TIMING_COLUMNS of one trial: each digit's contact and the load-phase start (steps
     1-3; a digit's reference is its peak up to the hold's end, the load's is lift-off), the
     preload (first contact to load start) and loading (load start to lift-off) phases, and the
-    peak grip and load rates from first contact (load start) to lift-off."""
+    peak grip and load rates from first contact (load start) to lift-off, and when they occur."""
     rate_hz, time_s, baseline = forces.rate_hz, forces.time_s, forces.baseline
     liftoff = int(np.searchsorted(time_s, forces.liftoff_s))
     touches = [
@@ -254,12 +264,14 @@ def timing_events(forces: Forces) -> dict[str, float]:
     load_start = onset_s(time_s, forces.load_gf, liftoff, baseline, rate_hz)
     found = [touch for touch in touches if np.isfinite(touch)]
     first_touch = min(found) if found else float("nan")
-    return {
+    events = {
         "touch_thumb_s": touches[0],
         "touch_index_s": touches[1],
         "load_start_s": load_start,
         "preload_s": load_start - first_touch,
         "loading_s": forces.liftoff_s - load_start,
-        "peak_grip_rate_gfs": peak_rate_gfs(forces.grip_gf, time_s, rate_hz, first_touch, forces.liftoff_s),
-        "peak_load_rate_gfs": peak_rate_gfs(forces.load_gf, time_s, rate_hz, load_start, forces.liftoff_s),
     }
+    for name, force, start in (("grip", forces.grip_gf, first_touch), ("load", forces.load_gf, load_start)):
+        rate, when = peak_rate(force, time_s, rate_hz, start, forces.liftoff_s)
+        events[f"peak_{name}_rate_gfs"], events[f"peak_{name}_rate_time_s"] = rate, when
+    return events

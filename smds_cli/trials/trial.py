@@ -80,12 +80,13 @@ class AnalysisOptions(OptimumOptions):
 @dataclass(frozen=True)
 class TrialMeasures:
     """One analysed trial: its trials.csv values (RESULT_COLUMNS), and for figures the lift-off,
-    the tared grips and load, and the slip grip force W / (2 mu) (eq. 3)."""
+    the tared grips and load, the slip grip force W / (2 mu) (eq. 3) and the hold (start, end s)."""
 
     values: dict
     liftoff: Liftoff
     forces: Forces
     slip_gf: float
+    hold_window_s: tuple[float, float] = (float("nan"), float("nan"))
 
 
 def _channel_noise(channels: np.ndarray, baseline: int, baseline_s: float) -> dict[str, float]:
@@ -168,18 +169,22 @@ def _tared_forces(log: TrialLog, clean: np.ndarray, baseline: int, liftoff: Lift
     return Forces(log.time_s, thumb, index, grip_gf, load, baseline, liftoff.time_s, liftoff.plateau_stop, grip)
 
 
-def _hold_grip(log: TrialLog, forces: Forces, hold_s: float, limit_gf: float, warnings: list[str]) -> float:
+def _hold_grip(
+    log: TrialLog, forces: Forces, hold_s: float, limit_gf: float, warnings: list[str]
+) -> tuple[float, tuple[float, float]]:
     """Mean grip over the static hold: the last ``hold_s`` of the in-air plateau, ending
-    ``HOLD_END_GAP_S`` before a put-down (NaN, warned of, if a grip cell saturates in it)."""
+    ``HOLD_END_GAP_S`` before a put-down (NaN, warned of, if a grip cell saturates in it), and
+    the hold's start and end (s)."""
     time_s, stop = forces.time_s, forces.plateau_stop
     end = float(time_s[stop - 1]) - (HOLD_END_GAP_S if stop < time_s.size else 0.0)
-    window = (time_s >= max(forces.liftoff_s, end - hold_s)) & (time_s <= end)
+    start = max(forces.liftoff_s, end - hold_s)
+    window = (time_s >= start) & (time_s <= end)
     if not window.any():
-        return float("nan")
+        return float("nan"), (float("nan"), float("nan"))
     if max(log.grip_thumb_gf[window].max(), log.grip_index_gf[window].max()) >= limit_gf:
         warnings.append("hold: a grip cell reached its limit during the hold, so the hold figures are unknown")
-        return float("nan")
-    return float(np.mean(forces.grip_gf[window]))
+        return float("nan"), (start, end)
+    return float(np.mean(forces.grip_gf[window])), (start, end)
 
 
 def _grip_at_liftoff(forces: Forces, liftoff: Liftoff, noise: dict, grip: GripChoice) -> dict:
@@ -258,10 +263,10 @@ def measure_trial(
         values.update(fn_liftoff_gf=grip["fn_liftoff_gf"], sm_gf=margin, sm_error_gf=grip["fn_error_gf"])
         values["sm_pct"] = float(safety_margin_pct(margin, weight, cof))
     values.update(timing_events(forces))
-    hold = _hold_grip(log, forces, options.hold_s, options.limit_gf, warnings)
+    hold, hold_window_s = _hold_grip(log, forces, options.hold_s, options.limit_gf, warnings)
     values.update(grip_load_ratio=values["fn_liftoff_gf"] / measured, hold_grip_gf=hold, hold_sm_gf=hold - slip)
     values.update(status=status, reason=reason, warnings="; ".join(warnings))
-    return TrialMeasures(values, liftoff, forces, slip)
+    return TrialMeasures(values, liftoff, forces, slip, hold_window_s)
 
 
 def analyse_log(log: TrialLog, weight_gf: float, cof: float, options: AnalysisOptions = AnalysisOptions()) -> dict:

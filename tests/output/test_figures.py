@@ -84,6 +84,17 @@ def test_trial_and_margins():
     assert any(label.startswith("slip force W/(2 mu) 273 gf") for label in labels)
     assert any(label.startswith("contact, index") for label in labels)
     assert ax.lines[1].get_linestyle() == "--"  # the index dashed: the thumb never hidden under it
+    measures = measure_trial(log, 300.0, 0.55)
+    values = measures.values
+    assert (
+        f"peak grip rate {values['peak_grip_rate_gfs']:.0f} gf/s at {values['peak_grip_rate_time_s']:.3f} s" in labels
+    )
+    assert (
+        f"peak load rate {values['peak_load_rate_gfs']:.0f} gf/s at {values['peak_load_rate_time_s']:.3f} s" in labels
+    )
+    start, end = measures.hold_window_s
+    assert f"static hold {start:.2f}-{end:.2f} s" in labels and end - start == pytest.approx(0.2, abs=0.011)
+    assert f"hold grip {values['hold_grip_gf']:.1f} gf (hold Sm {values['hold_sm_gf']:.1f} gf)" in labels
     rendered(ax)
     assert len(figures.plot_trial(log).lines) == 3  # a rejected trial: the raw readings
     import pandas as pd

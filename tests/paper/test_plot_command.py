@@ -6,8 +6,10 @@ import pytest
 from typer.testing import CliRunner
 
 from smds_cli.cli import app
-from smds_cli.errors import TrialRejected
+from smds_cli.errors import InputDataError, TrialRejected
 from smds_cli.paper import plot_command
+from smds_cli.trials.analysis import analyse_trial_set
+from smds_cli.trials.trial import AnalysisOptions
 from tests.demo_sets import demo_subset
 
 
@@ -24,7 +26,7 @@ def test_a_rejected_trial_is_drawn_with_its_reason(two_trials, tmp_path):
     # Keep the first 0.9 s only: the object never leaves the base.
     kept = [line for line in lines[header + 1 :] if float(line.split(",")[0]) < 0.9]
     log.write_text("\n".join(lines[: header + 1] + kept) + "\n")
-    ax = plot_command._trial_figure(folder, manifest["trial_id"].iloc[0])
+    ax = plot_command._trial_figure(folder, manifest["trial_id"].iloc[0], AnalysisOptions())
     assert "no_liftoff" in ax.get_title() and len(ax.lines) == 3
     written = plot_command.draw("trial", tmp_path / "t.png", trials=folder, trial_id=manifest["trial_id"].iloc[0])
     assert written[0].stat().st_size > 1000
@@ -32,14 +34,31 @@ def test_a_rejected_trial_is_drawn_with_its_reason(two_trials, tmp_path):
 
 def test_an_analysed_trial_shows_its_margin(two_trials):
     folder, manifest = two_trials
-    ax = plot_command._trial_figure(folder, manifest["trial_id"].iloc[1])
+    ax = plot_command._trial_figure(folder, manifest["trial_id"].iloc[1], AnalysisOptions())
     assert ", Sm = " in ax.get_title() and np.isfinite(ax.lines[0].get_ydata()).all()
+
+
+def test_a_trial_is_drawn_with_the_analysis_options_it_was_measured_with(two_trials):
+    # The figure's hold and grip are those smds analyze --hold-s 0.3 --grip thumb measured.
+    folder, manifest = two_trials
+    trial_id = manifest["trial_id"].iloc[1]
+    options = AnalysisOptions(hold_s=0.3, grip="thumb")
+    ax = plot_command._trial_figure(folder, trial_id, options)
+    measured = analyse_trial_set(folder, options).trials.set_index("trial_id").loc[trial_id]
+    assert f"Sm = {measured['sm_gf']:.1f} gf" in ax.get_title()
+    labels = [text.get_text() for text in ax.get_legend().get_texts()]
+    assert f"hold grip {measured['hold_grip_gf']:.1f} gf (hold Sm {measured['hold_sm_gf']:.1f} gf)" in labels
+    hold = next(label for label in labels if label.startswith("static hold"))
+    first, last = (float(value) for value in hold.split()[2].split("-"))
+    assert last - first == pytest.approx(0.3, abs=0.011)
+    with pytest.raises(InputDataError, match="--hold-s: not used by plot surface"):
+        plot_command.draw("surface", folder / "s.png", hold_s=0.3)
 
 
 def test_an_unreadable_log_is_one_error(two_trials):
     folder, manifest = two_trials
     (folder / manifest["file"].iloc[0]).write_text("")
     with pytest.raises(TrialRejected, match="is empty"):
-        plot_command._trial_figure(folder, manifest["trial_id"].iloc[0])
+        plot_command._trial_figure(folder, manifest["trial_id"].iloc[0], AnalysisOptions())
     result = CliRunner().invoke(app, ["plot", "trial", "--trials", str(folder), "--out", str(folder / "t.png")])
     assert result.exit_code == 1 and result.stderr.startswith("error: ") and "Traceback" not in result.output

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.signal import savgol_filter
 
-from smds_cli.trials.events import force_rate, peak_rate_gfs, sg_window
+from smds_cli.trials.events import force_rate, peak_rate, sg_window
 from smds_cli.trials.trial import AnalysisOptions, analyse_log
 
 from .shapes import event_trace, onsets, sample, truths
@@ -59,6 +59,9 @@ def test_peak_rates_within_5_percent(kind, exponent, noise_gf):
     load_peak = float(np.max(trace.load.rate(grid)))
     assert result["peak_grip_rate_gfs"] == pytest.approx(grip_peak, rel=0.05)
     assert result["peak_load_rate_gfs"] == pytest.approx(load_peak, rel=0.05)
+    if noise_gf == 0 and kind != "linear":  # a ramp's rate has no one peak instant
+        when = grid[np.argmax(trace.load.rate(grid))]
+        assert result["peak_load_rate_time_s"] == pytest.approx(when, abs=0.005)
     thumb = analyse_log(
         sample(trace, 1000, trace.liftoff_s + 0.6, noise_gf, seed=1), 300.0, 0.55, AnalysisOptions(grip="thumb")
     )
@@ -94,6 +97,7 @@ def test_peak_rate_equals_scipys_savgol_filter_with_fitted_edges(rate_hz, sample
     time_s = np.arange(samples) / rate_hz
     force = np.cumsum(rng.normal(1.0, 1.0, samples)) * 40.0
     window = min(sg_window(rate_hz), samples - (1 - samples % 2))
-    expected = savgol_filter(force, window, 2, deriv=1, delta=1.0 / rate_hz, mode="interp").max()
-    assert peak_rate_gfs(force, time_s, rate_hz, -1.0, 1e9) == pytest.approx(expected, rel=1e-10)
-    assert np.isnan(peak_rate_gfs(force, time_s, rate_hz, float("nan"), 1e9))
+    rates = savgol_filter(force, window, 2, deriv=1, delta=1.0 / rate_hz, mode="interp")
+    rate, when = peak_rate(force, time_s, rate_hz, -1.0, 1e9)
+    assert rate == pytest.approx(rates.max(), rel=1e-10) and when == time_s[np.argmax(rates)]
+    assert np.isnan(peak_rate(force, time_s, rate_hz, float("nan"), 1e9)).all()
