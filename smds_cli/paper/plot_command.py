@@ -137,7 +137,10 @@ def _trial_figure(trials: Path | None, trial_id: str | None, options: AnalysisOp
     if rows.index[0] in manifest.problems:
         raise InputDataError(f"{manifest.path}: {manifest.problems[rows.index[0]]}")
     row = rows.iloc[0]
-    log = read_log(folder / row["file"])
+    try:
+        log = read_log(folder / row["file"])
+    except TrialRejected as rejected:  # nothing to draw: say which trial and why
+        raise InputDataError(f"{folder}: trial {row['trial_id']}: {rejected.status}: {rejected.reason}") from None
     try:
         measures = measure_trial(log, row["weight_gf"], row["cof"], options)
     except TrialRejected as rejected:

@@ -219,13 +219,7 @@ def _figures(
     save_figure(plot_closed_loop(series, "sm_pct"), out, "fig13_closed_loop_sm_pct", report, svg)
     save_figure(plot_comparison(comparison.points, "sm_gf"), out, "fig15_comparison_sm", report, svg)
     save_figure(plot_comparison(comparison.points, "sm_pct"), out, "fig16_comparison_sm_pct", report, svg)
-    point = analysis.trials[(analysis.trials["weight_gf"] == 300) & (analysis.trials["cof"] == 0.55)]
-    first = point.iloc[0]
-    log = read_log(trials / first["file"])
-    measures = measure_trial(log, first["weight_gf"], first["cof"], analysis.options)
-    kind = " (synthetic)" if report.synthetic_trials else ""
-    ax = plot_trial(log, measures, title=f"Trial {first['trial_id']}{kind}")
-    save_figure(ax, out, "trial_liftoff", report, svg)
+    drew_trial = _trial_figure(report, out, analysis, trials, svg)
     margins = table1_margins()["sm_gf"].to_numpy()
     ax = plot_margin_distribution(margins, title="Table 1: the 70 margins at 300 gf, mu_s 0.55")
     save_figure(ax, out, "table1_margins", report, svg)
@@ -239,12 +233,30 @@ def _figures(
                 "fig09_sm_s_memberships",
                 "fig10_control_surface",
                 "fig10_control_surface_heatmap",
-                "trial_liftoff",
+                *(["trial_liftoff"] if drew_trial else []),
                 "table1_margins",
             )
         )
+        + ("" if drew_trial else "\n\nNo trial of the set gave a margin, so no trial is drawn.")
         + "\n"
     )
+
+
+def _trial_figure(report: Report, out: Path, analysis: Analysis, trials: Path, svg: bool) -> bool:
+    """One analysed trial with its events and margin: the first ok one at Table 1's point
+    (300 gf, 0.55), else the first ok one; False if no trial gave a margin."""
+    ok = analysis.trials[analysis.trials["status"] == "ok"]
+    at_table1 = ok[(ok["weight_gf"] == 300) & (ok["cof"] == 0.55)]
+    chosen = at_table1 if not at_table1.empty else ok
+    if chosen.empty:
+        return False
+    first = chosen.iloc[0]
+    log = read_log(trials / first["file"])
+    measures = measure_trial(log, first["weight_gf"], first["cof"], analysis.options)
+    kind = " (synthetic)" if report.synthetic_trials else ""
+    ax = plot_trial(log, measures, title=f"Trial {first['trial_id']}{kind}")
+    save_figure(ax, out, "trial_liftoff", report, svg)
+    return True
 
 
 STAGES = 8  # the steps after the analysis of the logs, one tick of the progress each

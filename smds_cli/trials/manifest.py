@@ -76,7 +76,7 @@ def read_manifest(folder: str | os.PathLike) -> Manifest:
         raise TrialSetError(f"{folder}: not a folder (expected a trial set holding trials.csv)")
     if not path.exists():
         raise TrialSetError(f"{path}: no such file (a trial set needs trials.csv)")
-    table = read_csv_table(path, TrialSetError, ("trial_id", "subject", "file", "weight_gf", "cof"))
+    table = read_csv_table(path, TrialSetError, ("trial_id", "subject", "file", "weight_gf", "cof"), lenient=True)
     missing = [c for c in MANIFEST_COLUMNS if c not in table.columns]
     if missing:
         raise TrialSetError(f"{path}: missing column(s) {', '.join(missing)} (expected {', '.join(MANIFEST_COLUMNS)})")
@@ -84,8 +84,11 @@ def read_manifest(folder: str | os.PathLike) -> Manifest:
         table[column] = table[column].fillna("").astype(str).str.strip()
     root = os.path.normpath(os.path.abspath(folder))
     problems, seen = {}, {}
+    extra = table.attrs.get("extra_fields", {})
     for index, row in table.iterrows():
-        problem = _row_problem(row, root, seen, index + 2)
+        problem = (
+            f"row {index + 2} has {extra[index][1]}" if index in extra else _row_problem(row, root, seen, index + 2)
+        )
         if problem:
             problems[index] = problem
         seen.setdefault(row["trial_id"], index + 2)

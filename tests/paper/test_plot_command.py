@@ -6,7 +6,7 @@ import pytest
 from typer.testing import CliRunner
 
 from smds_cli.cli import app
-from smds_cli.errors import InputDataError, TrialRejected
+from smds_cli.errors import InputDataError
 from smds_cli.paper import plot_command
 from smds_cli.trials.analysis import analyse_trial_set
 from smds_cli.trials.trial import AnalysisOptions
@@ -58,7 +58,8 @@ def test_a_trial_is_drawn_with_the_analysis_options_it_was_measured_with(two_tri
 def test_an_unreadable_log_is_one_error(two_trials):
     folder, manifest = two_trials
     (folder / manifest["file"].iloc[0]).write_text("")
-    with pytest.raises(TrialRejected, match="is empty"):
-        plot_command._trial_figure(folder, manifest["trial_id"].iloc[0], AnalysisOptions())
+    trial_id = manifest["trial_id"].iloc[0]
+    with pytest.raises(InputDataError, match=f"trial {trial_id}: empty: the log file .* is empty"):
+        plot_command._trial_figure(folder, trial_id, AnalysisOptions())
     result = CliRunner().invoke(app, ["plot", "trial", "--trials", str(folder), "--out", str(folder / "t.png")])
     assert result.exit_code == 1 and result.stderr.startswith("error: ") and "Traceback" not in result.output

@@ -78,6 +78,21 @@ def test_bad_rows_cost_only_themselves(tmp_path):
     assert trials["reason"].iloc[3] == "row 5, column weight_gf: expected a positive number, but got 'heavy'"
 
 
+def test_trailing_commas_keep_the_columns_and_an_extra_value_costs_its_row(tmp_path):
+    # An exporter's trailing comma on every row once shifted the columns (a traceback); a real
+    # value past the header is that row's bad_manifest, named by row, the others analysed.
+    _, good = demo_subset(tmp_path, count=3)
+    lines = (tmp_path / "trials.csv").read_text().splitlines()
+    lines[1:] = [line + "," for line in lines[1:]]
+    lines[2] += "oops"
+    (tmp_path / "trials.csv").write_text("\n".join(lines) + "\n")
+    trials = analyse_trial_set(tmp_path, jobs=1).trials
+    assert trials["status"].tolist() == ["ok", "bad_manifest", "ok"]
+    assert trials["reason"].iloc[1] == (
+        f"row 3 has {len(good.columns) + 1} fields, more than the header's {len(good.columns)} (extra value 'oops')"
+    )
+
+
 CELLS = st.one_of(
     st.sampled_from(
         ["300", "0.5", "-1", "0", "inf", "nan", "1e-300", "1e400", "", " ", "a.csv", "../x.csv", "/etc/passwd"]
