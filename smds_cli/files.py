@@ -162,6 +162,34 @@ def output_folder(path: str | os.PathLike, protected: Iterable[Path] = ()) -> It
         shutil.rmtree(staging, ignore_errors=True)
 
 
+def write_texts_together(texts: list[tuple[Path, str]], protected: Iterable[Path] = ()) -> list[Path]:
+    """Write several files (path, UTF-8 text) as one: every temporary first, then all renamed
+    with interrupts held off, so a failure or Ctrl-C leaves all the old files or all the new."""
+    with contextlib.ExitStack() as held:
+        with contextlib.ExitStack() as files:
+            temporaries = [files.enter_context(atomic_path(path, protected)) for path, _ in texts]
+            for temporary, (_, text) in zip(temporaries, texts):
+                temporary.write_text(text, encoding="utf-8", newline="\n")
+            held.enter_context(_signals_held())  # the renames, as `files` closes, run inside it
+    return [Path(path) for path, _ in texts]
+
+
+def check_output_file(path: str | os.PathLike, protected: Iterable[Path] = (), option: str = "") -> Path:
+    """The checks a command makes on an output file before its work: not an input, not a
+    folder, and below a folder (or where one can be made); ``option`` names it in the error."""
+    target = Path(path)
+    name = f"{option} {target}" if option else str(target)
+    _check_not_input(target, protected)
+    if target.is_dir():
+        raise OutputError(f"{name}: expected a file name for the output, but it is a folder")
+    folder = target.parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise OutputError(f"{name}: {folder} is not a folder")
+    return target
+
+
 def write_text_atomic(path: str | os.PathLike, text: str, protected: Iterable[Path] = ()) -> Path:
     """Write ``text`` (UTF-8, '\\n' line ends) to ``path`` atomically and return the path."""
     with atomic_path(path, protected) as temporary:

@@ -3,13 +3,22 @@ together, modes follow the umask, inputs are never overwritten, only regular fil
 
 import os
 import stat
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from smds_cli.errors import InputDataError, OutputError
-from smds_cli.files import atomic_path, check_regular_file, output_folder, read_csv_table, write_text_atomic
+from smds_cli.files import (
+    atomic_path,
+    check_output_file,
+    check_regular_file,
+    output_folder,
+    read_csv_table,
+    write_text_atomic,
+    write_texts_together,
+)
 
 
 def test_write_replaces_whole(tmp_path):
@@ -136,3 +145,34 @@ def test_no_table_text_escapes_the_error_family(tmp_path, text, lenient):
         read_csv_table(path, InputDataError, lenient=lenient)
     except InputDataError as problem:
         assert "\n" not in str(problem)
+
+
+def test_files_written_together_are_all_new_or_all_old(tmp_path, monkeypatch):
+    first, second = tmp_path / "a.md", tmp_path / "b.csv"
+    first.write_text("old a")
+    second.write_text("old b")
+    assert write_texts_together([(first, "new a"), (second, "new b")]) == [first, second]
+    assert (first.read_text(), second.read_text()) == ("new a", "new b")
+
+    def failing_write(self, *args, **kwargs):  # the second temporary cannot be written
+        if self.name.startswith(".b.csv."):
+            raise OSError(28, "No space left on device")
+        return original(self, *args, **kwargs)
+
+    original = Path.write_text
+    monkeypatch.setattr(Path, "write_text", failing_write)
+    with pytest.raises(OutputError, match="b.csv: cannot write"):
+        write_texts_together([(first, "newer a"), (second, "newer b")])
+    assert (first.read_text(), second.read_text()) == ("new a", "new b")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.md", "b.csv"]  # no temporary left
+
+
+def test_an_output_file_is_checked_before_the_work(tmp_path):
+    (tmp_path / "afile").write_text("")
+    with pytest.raises(OutputError, match=r"--episodes-out .*afile/e.csv: .*afile is not a folder"):
+        check_output_file(tmp_path / "afile" / "e.csv", option="--episodes-out")
+    with pytest.raises(OutputError, match="is a folder"):
+        check_output_file(tmp_path)
+    with pytest.raises(OutputError):
+        check_output_file(tmp_path / "in.csv", [tmp_path / "in.csv"])
+    assert check_output_file(tmp_path / "new" / "deeper" / "e.csv") == tmp_path / "new" / "deeper" / "e.csv"

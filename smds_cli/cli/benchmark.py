@@ -8,11 +8,11 @@ from typing import Annotated
 import typer
 
 from smds_cli.cli.app import FormatOption, OutOption, handle_errors
-from smds_cli.cli.console import OutputFormat, consoles, emit, inputs, print_table, progress_bar
+from smds_cli.cli.console import OutputFormat, consoles, emit, inputs, output_text, print_table, progress_bar
 from smds_cli.control.benchmark import DEFAULT_EPISODES, run_benchmark
 from smds_cli.control.controllers import DEFAULT_CONTROLLERS, parse_controllers
 from smds_cli.control.scenarios import DEFAULT_SCENARIO, load_scenario, override, scenario_record
-from smds_cli.files import csv_text, write_text_atomic
+from smds_cli.files import check_output_file, csv_text, write_texts_together
 from smds_cli.paper.layouts import benchmark_layouts
 
 
@@ -51,6 +51,9 @@ def benchmark_command(
     given = inputs(scenario, *(spec.split(":", 1)[-1] for spec in controllers.split(",")))
     if out is not None and episodes_out is not None and out.resolve() == episodes_out.resolve():
         raise typer.BadParameter("names the same file as --out; give each output its own", param_hint="--episodes-out")
+    for path, option in ((out, "--out"), (episodes_out, "--episodes-out")):  # before the work, not after
+        if path is not None:
+            check_output_file(path, given, option)
     task = load_scenario(scenario)
     if step_s is not None:
         task = override(task, "--step-s", step_s=step_s)
@@ -59,10 +62,15 @@ def benchmark_command(
         result = run_benchmark(chosen, task, episodes, seed, jobs, update)
     layouts = benchmark_layouts(result)
     tidy = {"scenario": scenario_record(task), "seed": seed, "summary": result.summary, "bands": result.bands}
-    emit(result.summary if fmt is OutputFormat.csv else tidy, layouts, fmt, out, given)
+    machine = result.summary if fmt is OutputFormat.csv else tidy
+    if out is None or episodes_out is None:
+        emit(machine, layouts, fmt, out, given)
+    if episodes_out is not None:
+        texts = [(episodes_out, csv_text(result.episodes))]
+        if out is not None:  # both files or neither: one interrupt cannot leave a new one beside an old one
+            texts.insert(0, (out, output_text(machine, layouts, fmt, out)))
+        for path in write_texts_together(texts, given):
+            consoles.err.print(f"wrote {path}", markup=False)
     if out is not None and fmt is OutputFormat.table:
         title, table = layouts[1]
         print_table(table, title)  # the summary still reaches the terminal
-    if episodes_out is not None:
-        write_text_atomic(episodes_out, csv_text(result.episodes), given)
-        consoles.err.print(f"wrote {episodes_out}", markup=False)

@@ -116,22 +116,29 @@ def emit(
         for title, layout in layouts:
             print_table(layout, title)
         return
-    if fmt is OutputFormat.table:
-        fmt = OutputFormat(SUFFIX_FORMATS.get(out.suffix.lower(), "markdown"))
-    if fmt is OutputFormat.csv:
-        # A result of several tables gives its first as CSV (the others need JSON).
-        text = to_csv(
-            tidy if isinstance(tidy, pd.DataFrame) else next(v for v in tidy.values() if isinstance(v, pd.DataFrame))
-        )
-    elif fmt is OutputFormat.json:
-        text = to_json(tidy)
-    else:
-        text = "\n".join(render(layout, fmt.value, title, layout) for title, layout in layouts)
+    text = output_text(tidy, layouts, fmt, out)
     if out is None:
         sys.stdout.write(text)
     else:
         write_text_atomic(out, text, protected)
         consoles.err.print(f"wrote {out}", markup=False)
+
+
+def output_text(
+    tidy: pd.DataFrame | dict, layouts: list[tuple[str, pd.DataFrame]], fmt: OutputFormat, out: Path | None
+) -> str:
+    """What :func:`emit` writes for a format other than the terminal's (table with ``--out``:
+    the suffix's format)."""
+    if fmt is OutputFormat.table:
+        fmt = OutputFormat(SUFFIX_FORMATS.get(out.suffix.lower(), "markdown") if out is not None else "markdown")
+    if fmt is OutputFormat.csv:
+        # A result of several tables gives its first as CSV (the others need JSON).
+        return to_csv(
+            tidy if isinstance(tidy, pd.DataFrame) else next(v for v in tidy.values() if isinstance(v, pd.DataFrame))
+        )
+    if fmt is OutputFormat.json:
+        return to_json(tidy)
+    return "\n".join(render(layout, fmt.value, title, layout) for title, layout in layouts)
 
 
 @contextlib.contextmanager

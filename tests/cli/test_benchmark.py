@@ -122,3 +122,14 @@ def test_plot_benchmark_from_an_episodes_file(run, episodes_csv, tmp_path):
     (tmp_path / "wrong.csv").write_text("controller,episode\npaper,0\n")
     bad = run("plot", "benchmark", "--episodes", tmp_path / "wrong.csv", "--out", tmp_path / "x.png")
     assert bad.exit_code == 1 and "missing column(s)" in bad.stderr and not (tmp_path / "x.png").exists()
+
+
+def test_an_episodes_file_that_cannot_be_written_is_refused_before_anything_is(run, tmp_path):
+    (tmp_path / "afile").write_text("")
+    out = tmp_path / "b.csv"
+    result = run("benchmark", "--episodes", "50", "--out", out, "--episodes-out", tmp_path / "afile" / "e.csv")
+    assert result.exit_code == 1 and "--episodes-out" in result.stderr and "is not a folder" in result.stderr
+    assert not out.exists() and "wrote" not in result.stderr
+    both = run("benchmark", "--episodes", "50", "--out", out, "--episodes-out", tmp_path / "e.csv", "-f", "csv")
+    assert both.exit_code == 0 and both.stderr.count("wrote") == 2
+    assert out.read_text().startswith("controller,") and (tmp_path / "e.csv").read_text().startswith("controller,")
