@@ -15,6 +15,7 @@ import pandas as pd
 
 from smds_cli.errors import InputDataError
 from smds_cli.files import read_csv_table
+from smds_cli.trials.margins import MAX_COF, MAX_WEIGHT_GF
 
 HUMAN_COLUMNS = ["weight_gf", "cof", "status", "n_trials", "n_used", "sm_gf", "sm_pct"]
 INTERVAL_COLUMNS = ["ci_low_gf", "ci_high_gf"]
@@ -37,10 +38,10 @@ def _numeric(table: pd.DataFrame, column: str, source: str) -> pd.Series:
 
 def _check_row(record, row: int, source: str, intervals: bool) -> None:
     where = f"{source}: row {row}"
-    for column in ("weight_gf", "cof"):
-        if not (getattr(record, column) > 0):
+    for column, highest in (("weight_gf", MAX_WEIGHT_GF), ("cof", MAX_COF)):
+        if not (0 < getattr(record, column) <= highest):
             raise InputDataError(
-                f"{where}, column {column}: expected a positive number, but got {getattr(record, column)}"
+                f"{where}, column {column}: expected a number in (0, {highest:g}], but got {getattr(record, column)}"
             )
     if record.status not in STATUSES:
         raise InputDataError(

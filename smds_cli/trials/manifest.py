@@ -18,6 +18,7 @@ import pandas as pd
 
 from smds_cli.errors import TrialSetError
 from smds_cli.files import read_csv_table
+from smds_cli.trials.margins import MAX_COF, MAX_WEIGHT_GF
 
 MANIFEST_COLUMNS = ["trial_id", "subject", "weight_gf", "cof", "repetition", "file"]
 BAD_ROW_STATUS = "bad_manifest"
@@ -33,12 +34,16 @@ class Manifest:
     problems: dict[int, str]
 
 
-def _positive(text: str) -> float:
+HIGHEST = {"weight_gf": MAX_WEIGHT_GF, "cof": MAX_COF}  # the largest weight and CoF the tools take
+
+
+def _in_range(text: str, highest: float) -> float:
+    """The number in ``text`` if it lies in (0, highest], else NaN."""
     try:
         value = float(text)
     except ValueError:
         return float("nan")
-    return value if np.isfinite(value) and value > 0 else float("nan")
+    return value if 0 < value <= highest else float("nan")
 
 
 def _inside(root: str, relative: str) -> bool:
@@ -53,9 +58,9 @@ def _inside(root: str, relative: str) -> bool:
 
 
 def _row_problem(row: pd.Series, root: str, seen: dict[str, int], number: int) -> str:
-    for column in ("weight_gf", "cof"):
-        if np.isnan(_positive(row[column])):
-            return f"row {number}, column {column}: expected a positive number, but got {row[column]!r}"
+    for column, highest in HIGHEST.items():
+        if np.isnan(_in_range(row[column], highest)):
+            return f"row {number}, column {column}: expected a number in (0, {highest:g}], but got {row[column]!r}"
     if not row["trial_id"]:
         return f"row {number}, column trial_id: empty"
     if row["trial_id"] in seen:
@@ -92,6 +97,6 @@ def read_manifest(folder: str | os.PathLike) -> Manifest:
         if problem:
             problems[index] = problem
         seen.setdefault(row["trial_id"], index + 2)
-    table["weight_gf"] = table["weight_gf"].map(_positive)
-    table["cof"] = table["cof"].map(_positive)
+    for column, highest in HIGHEST.items():
+        table[column] = table[column].map(lambda text, highest=highest: _in_range(text, highest))
     return Manifest(path, table, problems)

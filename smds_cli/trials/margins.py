@@ -16,6 +16,9 @@ from scipy.special import betainc
 # The largest static CoF the tools take: rubber on rough surfaces reaches about 2; beyond it a
 # number is more likely a typo (or an overflow of eq. 7's 2 mu Sm / W) than a grip.
 MAX_COF = 2.0
+# The heaviest object the tools take, 1 t: far past any hand, and below it every force of eqs.
+# 3-7 stays a finite number that the design's least-squares fits can handle.
+MAX_WEIGHT_GF = 1e6
 
 
 def round_half_away(values: np.ndarray | float, resolution: float = 1.0) -> np.ndarray:

@@ -1,5 +1,7 @@
 """Reading human optimum tables: errors name the row and column."""
 
+import re
+
 import pytest
 
 from smds_cli.datasets import dataset_path
@@ -19,8 +21,10 @@ def test_reads_the_papers_table():
     [
         ("300,0.55,ok,70,70,46\n", None),
         ("300,0.55,ok,70,70,46,17\n300,0.55,ok,70,70,46,17\n", "row 3: duplicate point 300 gf / 0.55"),
-        ("300,-0.5,ok,70,70,46,17\n", "row 2, column cof: expected a positive number"),
-        ("0,0.5,ok,70,70,46,17\n", "row 2, column weight_gf: expected a positive number"),
+        ("300,-0.5,ok,70,70,46,17\n", "row 2, column cof: expected a number in (0, 2], but got -0.5"),
+        ("0,0.5,ok,70,70,46,17\n", "row 2, column weight_gf: expected a number in (0, 1e+06], but got 0.0"),
+        ("300,100,ok,70,70,46,17\n", "row 2, column cof: expected a number in (0, 2], but got 100.0"),
+        ("1e200,0.5,ok,70,70,46,17\n", "row 2, column weight_gf: expected a number in (0, 1e+06], but got 1e+200"),
         ("300,0.5,fine,70,70,46,17\n", "row 2, column status: expected one of ok, OL, insufficient"),
         ("300,0.5,ok,70,70,lots,17\n", "row 2, column sm_gf: expected a number, but got 'lots'"),
         ("300,0.5,ok,70,70,,\n", "row 2, column sm_gf: an 'ok' point needs a margin"),
@@ -39,7 +43,7 @@ def test_bad_rows(tmp_path, body, message):
             read_human_table(path)
         return
     path.write_text(HEADER + body)
-    with pytest.raises(InputDataError, match=message):
+    with pytest.raises(InputDataError, match=re.escape(message)):
         read_human_table(path)
 
 

@@ -23,10 +23,12 @@ def write_set(tmp_path, rows: str):
     [
         ("a,E1,300,0.5,1,a.csv\na,E1,300,0.5,2,b.csv\n", "row 3: duplicate trial_id 'a' (first on row 2)"),
         (",E1,300,0.5,1,a.csv\n", "row 2, column trial_id: empty"),
-        ("a,E1,inf,0.5,1,a.csv\n", "row 2, column weight_gf: expected a positive number, but got 'inf'"),
-        ("a,E1,-300,0.5,1,a.csv\n", "row 2, column weight_gf: expected a positive number, but got '-300'"),
-        ("a,E1,300,slippery,1,a.csv\n", "row 2, column cof: expected a positive number, but got 'slippery'"),
-        ("a,E1,300,0,1,a.csv\n", "row 2, column cof: expected a positive number"),
+        ("a,E1,inf,0.5,1,a.csv\n", "row 2, column weight_gf: expected a number in (0, 1e+06], but got 'inf'"),
+        ("a,E1,-300,0.5,1,a.csv\n", "row 2, column weight_gf: expected a number in (0, 1e+06], but got '-300'"),
+        ("a,E1,300,slippery,1,a.csv\n", "row 2, column cof: expected a number in (0, 2], but got 'slippery'"),
+        ("a,E1,300,0,1,a.csv\n", "row 2, column cof: expected a number in (0, 2]"),
+        ("a,E1,300,100,1,a.csv\n", "row 2, column cof: expected a number in (0, 2], but got '100'"),
+        ("a,E1,1e7,0.5,1,a.csv\n", "row 2, column weight_gf: expected a number in (0, 1e+06], but got '1e7'"),
         ("a,E1,300,0.5,1,../outside.csv\n", "row 2, column file: '../outside.csv' leaves the trial set folder"),
         ("a,E1,300,0.5,1,/etc/passwd\n", "leaves the trial set folder"),
     ],
@@ -75,7 +77,7 @@ def test_bad_rows_cost_only_themselves(tmp_path):
     pd.concat([good, bad]).to_csv(tmp_path / "trials.csv", index=False)
     trials = analyse_trial_set(tmp_path, jobs=1).trials
     assert trials["status"].tolist() == ["ok"] * 3 + ["bad_manifest"] * 4
-    assert trials["reason"].iloc[3] == "row 5, column weight_gf: expected a positive number, but got 'heavy'"
+    assert trials["reason"].iloc[3] == "row 5, column weight_gf: expected a number in (0, 1e+06], but got 'heavy'"
 
 
 def test_trailing_commas_keep_the_columns_and_an_extra_value_costs_its_row(tmp_path):
