@@ -7,7 +7,7 @@ when first used, so that ``import smds_cli`` (and the ``smds`` program's start) 
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing: Ctrl-C at start-up meets our handler sooner
 
 __version__ = "0.1.0"
 

@@ -157,6 +157,11 @@ def _trial_events(ax, values: dict) -> None:
             )
 
 
+def _gf(value: float) -> str:
+    """A force for a label: one decimal, or four digits when it is absurdly large."""
+    return f"{value:.1f}" if abs(value) < 1e6 else f"{value:.4g}"
+
+
 def _trial_rates_and_hold(ax, measures: TrialMeasures) -> None:
     """The instants of peak grip and load rate as markers on their curves, and the static hold
     as a shaded span with its mean grip."""
@@ -172,24 +177,36 @@ def _trial_rates_and_hold(ax, measures: TrialMeasures) -> None:
         ax.axvspan(start, end, color="tab:purple", alpha=0.10, label=f"static hold {start:.2f}-{end:.2f} s")
         hold = values.get("hold_grip_gf", np.nan)
         if np.isfinite(hold):
-            label = f"hold grip {hold:.1f} gf (hold Sm {values['hold_sm_gf']:.1f} gf)"
+            label = f"hold grip {_gf(hold)} gf (hold Sm {_gf(values['hold_sm_gf'])} gf)"
             ax.plot([start, end], [hold, hold], color="tab:purple", linewidth=2.5, label=label)
+
+
+OFF_SCALE = 5.0  # a slip force past this many times the largest reading is named, not drawn
 
 
 def _trial_margin(ax, measures: TrialMeasures) -> None:
     """Lift-off, the slip force W / (2 mu) (eq. 3), F_nm at lift-off and the margin between (eq. 5)."""
     values, liftoff_s = measures.values, measures.liftoff.time_s
     ax.axvline(liftoff_s, color="black", linestyle="--", linewidth=1.0, label=f"lift-off {liftoff_s:.3f} s")
+    forces = measures.forces
+    highest = max(float(np.max(forces.thumb_gf)), float(np.max(forces.index_gf)), float(np.max(forces.load_gf)), 1.0)
+    # A slip force far above every reading (a CoF typed as 1e-300) would squash the traces flat.
+    on_scale = measures.slip_gf <= OFF_SCALE * highest
     ax.axhline(
-        measures.slip_gf,
+        measures.slip_gf if on_scale else np.nan,
         color="tab:red",
         linestyle=":",
         linewidth=1.2,
-        label=f"slip force W/(2 mu) {measures.slip_gf:.0f} gf",
+        label=(
+            f"slip force W/(2 mu) {measures.slip_gf:.0f} gf"
+            if on_scale
+            else f"slip force W/(2 mu) {measures.slip_gf:.4g} gf (off the scale)"
+        ),
     )
     grip = values.get("fn_liftoff_gf", np.nan)
     if np.isfinite(grip):
         ax.plot([liftoff_s], [grip], "o", color="black", markersize=5, label=f"F_nm at lift-off {grip:.1f} gf")
+    if np.isfinite(grip) and on_scale:
         ax.annotate(
             "",
             xy=(liftoff_s, grip),

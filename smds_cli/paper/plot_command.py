@@ -147,7 +147,7 @@ def _trial_figure(trials: Path | None, trial_id: str | None, options: AnalysisOp
         title = f"Trial {row['trial_id']}: {rejected.status}: {rejected.reason}"
         return plot_trial(log, None, title="\n".join(textwrap.wrap(title, 95)))
     values = measures.values
-    heading = f"Trial {row['trial_id']}: {values['status']}, Sm = {values['sm_gf']:.1f} gf at lift-off"
+    heading = f"Trial {row['trial_id']}: {values['status']}, Sm = {values['sm_gf']:.5g} gf at lift-off"
     if values["reason"]:
         heading += f": {values['reason']}"
     return plot_trial(log, measures, title="\n".join(textwrap.wrap(heading, 95)))

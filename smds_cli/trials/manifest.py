@@ -65,6 +65,8 @@ def _row_problem(row: pd.Series, root: str, seen: dict[str, int], number: int) -
         return f"row {number}, column trial_id: empty"
     if row["trial_id"] in seen:
         return f"row {number}: duplicate trial_id {row['trial_id']!r} (first on row {seen[row['trial_id']]})"
+    if not row["file"]:
+        return f"row {number}, column file: empty (expected the log's path inside the trial set)"
     if not _inside(root, row["file"]):
         return f"row {number}, column file: {row['file']!r} leaves the trial set folder"
     return ""

@@ -152,3 +152,14 @@ def test_crowded_set_names_stand_upright():
     ax = figures.plot_memberships(Variable("Sm_s", (0.0, 400.0), terms, "gf"))
     assert {t.get_rotation() for t in ax.texts} == {90.0} and len(ax.texts) == 28
     assert {t.get_rotation() for t in figures.plot_memberships(Variable("x", (0.0, 400.0), terms[::8])).texts} == {0.0}
+
+
+def test_a_slip_force_off_every_scale_is_named_not_drawn():
+    # A CoF typed as 1e-300 makes W / (2 mu) 1.5e302 gf: drawn, it would squash the traces flat
+    # (matplotlib then warns that the layout collapsed); named in the legend instead.
+    log = read_log(dataset_path("demo", "logs", "w300_mu0.55", "E01_r1.csv"))
+    ax = figures.plot_trial(log, measure_trial(log, 300.0, 1e-300))
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "slip force W/(2 mu) 1.5e+302 gf (off the scale)" in labels
+    assert ax.get_ylim()[1] < 1000 and any(label.startswith("F_nm at lift-off") for label in labels)
+    rendered(ax)

@@ -31,6 +31,7 @@ def write_set(tmp_path, rows: str):
         ("a,E1,1e7,0.5,1,a.csv\n", "row 2, column weight_gf: expected a number in (0, 1e+06], but got '1e7'"),
         ("a,E1,300,0.5,1,../outside.csv\n", "row 2, column file: '../outside.csv' leaves the trial set folder"),
         ("a,E1,300,0.5,1,/etc/passwd\n", "leaves the trial set folder"),
+        ("a,E1,300,0.5,1,\n", "row 2, column file: empty"),
     ],
 )
 def test_a_bad_row_is_that_rows_problem_named_by_row(tmp_path, rows, message):
