@@ -7,12 +7,20 @@ from typing import Annotated
 
 import typer
 
+from smds_cli.cli.analyze import EstimatorChoice
 from smds_cli.cli.app import FormatOption, handle_errors
 from smds_cli.cli.console import OutputFormat, consoles, emit, progress_bar
-from smds_cli.design.build import DesignSettings, build_fis, check_output_paths, write_system_files
+from smds_cli.design.build import (
+    DesignSettings,
+    build_fis,
+    check_bootstrap_source,
+    check_output_paths,
+    write_system_files,
+)
 from smds_cli.fuzzy.loading import load_fis
 from smds_cli.paper.layouts import design_layouts
 from smds_cli.trials.human_table import read_human_table
+from smds_cli.trials.trial_table import read_trial_table
 
 TuneOption = Annotated[
     bool, typer.Option("--tune", help="Fit the human points as closely as the monotone layout allows (smoothing 0.1).")
@@ -21,7 +29,22 @@ SmoothingOption = Annotated[
     float | None, typer.Option(help="Pull towards the smooth surface (default: chosen by leave-one-point-out).")
 ]
 BootstrapOption = Annotated[
-    int, typer.Option(help="Design this many bootstrap resamples of the points and show the spread (0: off).")
+    int,
+    typer.Option(
+        help="Design this many bootstrap resamples and show the spread (0: off): of the points (design "
+        "sensitivity), or with --trials of the subjects (the human optima's uncertainty)."
+    ),
+]
+TrialsOption = Annotated[
+    Path | None,
+    typer.Option(
+        help="The trials.csv that smds analyze --out wrote with HUMAN_TABLE: --bootstrap resamples its "
+        "subjects (as analyze --bootstrap does) instead of the points."
+    ),
+]
+EstimatorOption = Annotated[
+    EstimatorChoice | None,
+    typer.Option(help="With --trials, each resampled point's optimum (default lowest14, the paper's; as analyze)."),
 ]
 
 
@@ -46,12 +69,16 @@ def build_fis_command(
     tune: TuneOption = False,
     smoothing: SmoothingOption = None,
     bootstrap: BootstrapOption = 0,
+    trials: TrialsOption = None,
+    estimator: EstimatorOption = None,
     seed: Annotated[int, typer.Option(min=0, help="Seed of the bootstrap resamples.")] = 0,
     fmt: FormatOption = OutputFormat.table,
 ) -> None:
     """Design an SMDS from human optimum margins, with a monotone output surface.
 
     Example: smds build-fis datasets/paper/human_optimum.csv --out smds.json
+
+    Example: smds build-fis out/optimum.csv --bootstrap 1000 --trials out/trials.csv
     """
     settings = DesignSettings(
         ft_sets=ft_sets,
@@ -61,14 +88,19 @@ def build_fis_command(
         smoothing=smoothing,
         bootstrap=bootstrap,
         seed=seed,
+        estimator=estimator.value if estimator is not None else None,
     )
+    check_bootstrap_source(settings, trials is not None)
     fis_path = fis_out if fis_out is not None else out.with_suffix(".fis")
     check_output_paths(out, fis_path)
     human = read_human_table(human_table)
+    trial_table = read_trial_table(trials) if trials is not None else None
     with progress_bar("designing (leave-one-point-out, bootstrap)") as update:
-        design = build_fis(human, settings, load_fis("paper"), update)
+        design = build_fis(human, settings, load_fis("paper"), update, trial_table)
     for path in write_system_files(design.system, out, fis_path):
         consoles.err.print(f"wrote {path}", markup=False)
+    for note in design.notes:
+        consoles.err.print(f"note: {note}", markup=False)
     emit(design.table_gf if fmt is OutputFormat.csv else _tidy(design), design_layouts(design), fmt, None)
 
 
@@ -88,4 +120,5 @@ def _tidy(design) -> dict:
         "rule_table_gf": design.table_gf,
         "rule_sources": design.rule_sources,
         "spread": design.spread,
+        "spread_of": design.spread_of,
     }

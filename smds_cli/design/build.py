@@ -15,6 +15,10 @@ The paper drew its sets and 35 rules by hand from 15 human optima (Tables 3-5). 
    a smooth surface by a smoothing weight (:mod:`smds_cli.design.table_fit`, a linear program).
 5. The weight: leave-one-point-out over SMOOTHING_GRID (:mod:`smds_cli.design.validation`);
    ``--tune`` takes the smallest weight instead, the closest fit the layout allows.
+
+With a bootstrap the design is made again on resampled human tables: of the points (how the
+design depends on which are present) or, given the trials behind the table, of the subjects
+(the human optima's uncertainty, the cluster bootstrap of :mod:`smds_cli.trials.bootstrap`).
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ import contextlib
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 import pandas as pd
@@ -30,7 +35,7 @@ import pandas as pd
 from smds_cli.design.fit import fit_figures, prediction_figures
 from smds_cli.design.monotone import surface_monotonicity
 from smds_cli.design.partitions import characteristic_points
-from smds_cli.design.sets import DesignSets, DesignSettings, training_points
+from smds_cli.design.sets import DesignSets, DesignSettings, matched_trials, training_points
 from smds_cli.design.table_fit import cell_strengths
 from smds_cli.design.validation import (
     SMOOTHING_GRID,
@@ -40,15 +45,32 @@ from smds_cli.design.validation import (
     choose_smoothing,
     design_spread,
     selection_table,
+    subject_spread,
     sweep,
 )
 from smds_cli.errors import DesignError
 from smds_cli.files import atomic_path
 from smds_cli.fuzzy import fis_file, json_file
 from smds_cli.fuzzy.system import FuzzySystem
+from smds_cli.trials.bootstrap import resampled_optima
+from smds_cli.trials.optimum import OptimumOptions
+from smds_cli.trials.trial_table import TrialTable
 
 DEFAULT_LABEL = "default"
 TUNED_LABEL = "--tune"
+SpreadOf = Literal["points", "subjects"]
+SPREAD_TITLES = {
+    "points": "Spread of the design over {n} bootstrap resamples of the points: how it depends on which "
+    "points are present (design sensitivity), not the human optima's uncertainty (--trials gives that)",
+    "subjects": "Spread of the design over {n} bootstrap resamples of the subjects ({estimator} optima of "
+    "their trials): the human optima's uncertainty carried through the design",
+}
+LOWEST14_SPREAD_NOTE = (
+    "the lowest-14 average of a resample of the subjects sits higher than the table's (a resample "
+    "repeats people, so its 14 lowest distinct margins reach further up): read the spread as the "
+    "resampling spread, not a 95 % interval, or use --estimator quantile (on a table from "
+    "smds analyze --estimator quantile)"
+)
 
 
 @dataclass(frozen=True)
@@ -72,7 +94,8 @@ class Design:
     Sm in gf; 'data' where a human point fires the rule, 'surface' where only the smooth surface
     and the layout set it);
     ``selection`` the leave-one-out figures of every candidate weight; ``monotonicity`` the
-    built system and the reference on a 61 x 61 grid; ``spread`` the bootstrap spread, if asked.
+    built system and the reference on a 61 x 61 grid; ``spread`` the bootstrap spread, if asked,
+    with what was resampled (``spread_of``), its title and what a reader of it must know.
     """
 
     system: FuzzySystem
@@ -87,6 +110,9 @@ class Design:
     selection: pd.DataFrame
     monotonicity: pd.DataFrame
     spread: pd.DataFrame | None = None
+    spread_of: SpreadOf | None = None
+    spread_title: str | None = None
+    notes: tuple[str, ...] = ()
 
 
 def _candidates(settings: DesignSettings) -> tuple[float, ...]:
@@ -163,20 +189,70 @@ def monotonicity_table(systems: dict[str, FuzzySystem], resolution: int = 61) ->
     return pd.DataFrame(rows)
 
 
+def check_bootstrap_source(settings: DesignSettings, with_trials: bool) -> None:
+    """Refuse, before anything is read or designed, trials without a bootstrap to resample them
+    for, or an estimator without trials to take optima of."""
+    if with_trials and not settings.bootstrap:
+        raise DesignError("--trials needs --bootstrap N: the trials are read only to resample their subjects")
+    if settings.estimator is not None and not with_trials:
+        raise DesignError("--estimator needs --trials: it takes each point's optimum of the resampled trials")
+
+
+def _subject_optima(
+    human: pd.DataFrame, points: pd.DataFrame, trials: TrialTable, settings: DesignSettings
+) -> np.ndarray:
+    """(resamples, points) optima of the training points over resamples of the subjects, drawn
+    as ``smds analyze --bootstrap`` draws them, once the trials are shown to be the table's."""
+    ok = matched_trials(human, points, trials, settings)
+    options = OptimumOptions()
+    return resampled_optima(
+        ok,
+        points,
+        settings.resampled_estimator,
+        settings.bootstrap,
+        settings.seed,
+        options.lowest,
+        options.resolution_gf,
+        options.quantile,
+    )
+
+
+def _spread(
+    points: pd.DataFrame,
+    optima_gf: np.ndarray | None,
+    sets: DesignSets,
+    smoothing: float,
+    settings: DesignSettings,
+    progress: Progress,
+) -> tuple[pd.DataFrame, SpreadOf, str, tuple[str, ...]]:
+    """The bootstrap spread of the chosen design, what was resampled, the title and the notes."""
+    if optima_gf is None:
+        spread = design_spread(points, sets, smoothing, settings.bootstrap, settings.seed, progress)
+        return spread, "points", SPREAD_TITLES["points"].format(n=int(spread["resamples"].iloc[0])), ()
+    estimator = settings.resampled_estimator
+    spread = subject_spread(points, optima_gf, sets, smoothing, progress)
+    title = SPREAD_TITLES["subjects"].format(n=int(spread["resamples"].iloc[0]), estimator=estimator)
+    return spread, "subjects", title, (LOWEST14_SPREAD_NOTE,) if estimator == "lowest14" else ()
+
+
 def build_fis(
     human: pd.DataFrame,
     settings: DesignSettings | None = None,
     reference: FuzzySystem | None = None,
     progress: Progress = None,
+    trials: TrialTable | None = None,
 ) -> Design:
     """Design an SMDS from a human optimum table and report how it fits, in-sample and by
     leave-one-point-out, beside ``reference`` (the paper's SMDS) on the same points.
 
     ``settings`` default to DesignSettings(); ``progress(done, total)`` hears of each left-out
-    point and each bootstrap resample.
+    point and each bootstrap resample. With ``trials`` (the trials.csv the table was made from)
+    the bootstrap resamples the subjects instead of the points.
     """
     settings = settings if settings is not None else DesignSettings()
+    check_bootstrap_source(settings, trials is not None)
     points = training_points(human, settings)
+    optima = _subject_optima(human, points, trials, settings) if trials is not None else None
     total = len(points) + settings.bootstrap
     result = sweep(points, settings, _candidates(settings), _offset(progress, 0, total))
     methods, built = _methods(result, points, settings)
@@ -185,15 +261,12 @@ def build_fis(
     default = result.smoothings.index(methods[0].smoothing)
     selection = selection_table(result, points["sm_gf"].to_numpy(float), range(len(SMOOTHING_GRID)), default)
     checked = {"built": chosen.system} | ({"paper's SMDS": reference} if reference is not None else {})
-    spread = None
+    spread = spread_of = title = None
+    notes: tuple[str, ...] = ()
     if settings.bootstrap:
-        spread = design_spread(
-            points,
-            result.sets,
-            chosen.smoothing,
-            settings.bootstrap,
-            settings.seed,
-            _offset(progress, len(points), total),
+        spread_progress = _offset(progress, len(points), total)
+        spread, spread_of, title, notes = _spread(
+            points, optima, result.sets, chosen.smoothing, settings, spread_progress
         )
     return Design(
         chosen.system,
@@ -208,6 +281,9 @@ def build_fis(
         selection,
         monotonicity_table(checked),
         spread,
+        spread_of,
+        title,
+        notes,
     )
 
 

@@ -1,5 +1,6 @@
 """What a designed SMDS is built on: its settings, the training points, the Ft_s and Fn_s
-partitions and the output grid (steps 1-3 of :mod:`smds_cli.design.build`)."""
+partitions and the output grid (steps 1-3 of :mod:`smds_cli.design.build`), and the trials
+behind the points when their subjects are resampled."""
 
 from __future__ import annotations
 
@@ -10,16 +11,19 @@ import pandas as pd
 
 from smds_cli.design.monotone import GRID_POINTS, OutputGrid
 from smds_cli.design.partitions import optimal_clusters, partition, strictly_increasing
-from smds_cli.errors import DesignError, check_settings
+from smds_cli.errors import DesignError, InputDataError, check_settings
 from smds_cli.fuzzy.system import Variable
 from smds_cli.trials.human_table import usable_points
-from smds_cli.trials.margins import round_half_away, slip_grip_force_gf
+from smds_cli.trials.margins import lower_quantile, lowest_weighted_average, round_half_away, slip_grip_force_gf
+from smds_cli.trials.optimum import ESTIMATORS, Estimator, OptimumOptions
+from smds_cli.trials.trial_table import TrialTable
 
 HEADROOM_BELOW = 0.2  # the output grid starts this share of the margins' spread below the smallest (>= 0)
 HEADROOM_ABOVE = 0.6  # and ends this share above the largest: room for heavier, more slippery cells
 GRID_RESOLUTION_GF = 1 / 64  # the grid step is a multiple of this, so every sample is an exact float
 FN_RESOLUTION_GF = 1.0  # Fn_s characteristic points are whole gf, as the paper's are
 MAX_SETS = 60  # Ft_s and Fn_s sets together; the layout needs one grid step per set along a diagonal
+MATCH_TOLERANCE = 1e-9  # relative: a point's optimum from the trials must be the human table's to this
 
 
 @dataclass(frozen=True)
@@ -27,8 +31,10 @@ class DesignSettings:
     """How many sets each input gets, the grip limit, the smoothing, and the bootstrap.
 
     ``smoothing`` None means chosen by leave-one-point-out; ``tune`` means the smallest
-    smoothing (the closest fit the monotone layout allows). ``bootstrap`` resamples of the
-    points (seeded by ``seed``) measure the spread of the design's output.
+    smoothing (the closest fit the monotone layout allows). ``bootstrap`` resamples (seeded by
+    ``seed``) measure the spread of the design's output: of the points, or, given the trials
+    behind them, of the subjects, each point's optimum taken by ``estimator`` (None: the
+    paper's lowest-14 average; it applies only to resampled subjects).
     """
 
     ft_sets: int = 5
@@ -38,6 +44,7 @@ class DesignSettings:
     smoothing: float | None = None
     bootstrap: int = 0
     seed: int = 0
+    estimator: Estimator | None = None
 
     def __post_init__(self) -> None:
         check_settings(self, DesignError, ("grip_limit_gf",), {"ft_sets": 3, "fn_sets": 3, "bootstrap": 0, "seed": 0})
@@ -49,6 +56,13 @@ class DesignSettings:
             raise DesignError("tune and smoothing both choose the smoothing: give one of them")
         if self.ft_sets + self.fn_sets > MAX_SETS:
             raise DesignError(f"ft_sets + fn_sets must be at most {MAX_SETS}, but got {self.ft_sets + self.fn_sets}")
+        if self.estimator is not None and self.estimator not in ESTIMATORS:
+            raise DesignError(f"estimator must be one of {', '.join(ESTIMATORS)}, but got {self.estimator!r}")
+
+    @property
+    def resampled_estimator(self) -> Estimator:
+        """The estimator of the resampled optima: ``estimator``, or the paper's lowest-14 average."""
+        return self.estimator or "lowest14"
 
 
 @dataclass(frozen=True)
@@ -123,3 +137,52 @@ def design_sets(points: pd.DataFrame, settings: DesignSettings) -> DesignSets:
     fn_points = _fn_points(points["fn_gf"].to_numpy(float), settings.fn_sets, settings.grip_limit_gf)
     fn = partition("Fn_s", fn_points, (0.0, settings.grip_limit_gf))
     return DesignSets(ft, fn, output_grid(points["sm_gf"].to_numpy(float)))
+
+
+def point_optimum(margins_gf: np.ndarray, estimator: Estimator) -> float:
+    """A point's optimum as ``smds analyze`` takes it by default (lowest 14 at 1 gf, or the 20 %
+    quantile), NaN without margins."""
+    if margins_gf.size == 0:
+        return float("nan")
+    options = OptimumOptions()
+    if estimator == "quantile":
+        return lower_quantile(margins_gf, options.quantile)
+    return lowest_weighted_average(margins_gf, options.lowest, options.resolution_gf).average_gf
+
+
+def _check_same_points(human: pd.DataFrame, table: TrialTable) -> None:
+    """The human table's points (every status) must be exactly those the trials were made at."""
+    given = table.trials.dropna(subset=["weight_gf", "cof"])
+    trial_points = set(zip(given["weight_gf"], given["cof"]))
+    human_points = set(zip(human["weight_gf"].astype(float), human["cof"].astype(float)))
+    for missing, found in ((human_points - trial_points, "no trial"), (trial_points - human_points, "trials")):
+        if missing:
+            weight, cof = min(missing)
+            where = "a point of the human table" if found == "no trial" else "a point the human table does not have"
+            raise InputDataError(
+                f"{table.source}: {found} at {weight:g} gf / {cof:g}, {where}: "
+                "the two must come from one smds analyze run"
+            )
+
+
+def matched_trials(
+    human: pd.DataFrame, points: pd.DataFrame, table: TrialTable, settings: DesignSettings
+) -> pd.DataFrame:
+    """The ok trials behind the training ``points`` of ``human``, once the trials are shown to be
+    the table's: the same points, and at each training point as many ok trials as it used,
+    giving its optimum by ``settings.estimator``."""
+    _check_same_points(human, table)
+    ok = table.ok
+    estimator = settings.resampled_estimator
+    for point in points.itertuples(index=False):
+        margins = ok.loc[(ok["weight_gf"] == point.weight_gf) & (ok["cof"] == point.cof), "sm_gf"].to_numpy(float)
+        optimum = point_optimum(margins, estimator)
+        agrees = abs(optimum - point.sm_gf) <= MATCH_TOLERANCE * max(1.0, abs(point.sm_gf))
+        if margins.size != point.n_used or not agrees:
+            raise InputDataError(
+                f"{table.source}: at {point.weight_gf:g} gf / {point.cof:g} its {margins.size} ok trial(s) give a "
+                f"{estimator} optimum of {optimum:.2f} gf, but the human table has {point.sm_gf:.2f} gf from "
+                f"{point.n_used:g}: the two must come from one smds analyze run (--lowest 14, --resolution-gf 1, "
+                "no --keep-implausible) and --estimator must be that run's"
+            )
+    return ok

@@ -1,6 +1,6 @@
 """How a design generalises: leave-one-point-out over smoothing weights, the choice of weight,
-and the spread of the design's output over resamples of the points (step 5 of
-:mod:`smds_cli.design.build`)."""
+and the spread of the design's output over resamples of the points or of the subjects behind
+them (step 5 of :mod:`smds_cli.design.build`)."""
 
 from __future__ import annotations
 
@@ -12,10 +12,11 @@ import pandas as pd
 
 from smds_cli.design.fit import predict_margins
 from smds_cli.design.monotone import assemble
-from smds_cli.design.sets import DesignSets, DesignSettings, design_sets
+from smds_cli.design.sets import DesignSets, DesignSettings, design_sets, output_grid
 from smds_cli.design.table_fit import TableProblem
 from smds_cli.errors import DesignError
 from smds_cli.fuzzy.system import FuzzySystem
+from smds_cli.trials.margins import safety_margin_pct
 
 SMOOTHING_GRID = (0.5, 1.0, 2.0, 4.0, 8.0)  # the weights leave-one-point-out chooses among
 TUNED_SMOOTHING = 0.1  # --tune: the closest fit to the points that the monotone layout allows
@@ -100,7 +101,9 @@ def selection_table(result: Sweep, human_gf: np.ndarray, candidates: range, chos
 def design_spread(
     points: pd.DataFrame, sets: DesignSets, smoothing: float, resamples: int, seed: int, progress: Progress
 ) -> pd.DataFrame:
-    """The spread of the design's output at the points over bootstrap resamples of the points.
+    """The spread of the design's output at the points over bootstrap resamples of the points:
+    how much the design depends on which points are present (not how certain their optima are,
+    which :func:`subject_spread` measures).
 
     1. Draw ``resamples`` sets of len(points) points with replacement (seeded).
     2. Fit the surface and the table to each (the sets stay those of the full design) and
@@ -115,16 +118,60 @@ def design_spread(
         outputs[row] = predict_margins(system, points)
         if progress is not None:
             progress(row + 1, resamples)
-    low, high = np.quantile(outputs, SPREAD_LEVELS, axis=0)
+    return _spread_table(points, outputs)
+
+
+def subject_spread(
+    points: pd.DataFrame, optima_gf: np.ndarray, sets: DesignSets, smoothing: float, progress: Progress
+) -> pd.DataFrame:
+    """The spread of the design's output at the points over resampled human tables: the human
+    optima's uncertainty carried through the design.
+
+    1. ``optima_gf`` holds each point's optimum (columns, in the order of ``points``) in each
+       resample of the subjects (rows; :func:`smds_cli.trials.bootstrap.resampled_optima`);
+       a point without a margin in a resample (NaN: none of its subjects drawn) is left out of
+       that resample's table.
+    2. Fit the surface and the table to each resampled table, as :func:`design_spread` does
+       (the Ft_s and Fn_s sets stay those of the full design), on an output grid made from the
+       table's margins as the full design's is from its own (step 3 of
+       :mod:`smds_cli.design.build`): resampled optima pass the full design's grid (in 127 of
+       1000 lowest-14 resamples of the demo set, at its heaviest slippery points), which would
+       cut the spread off. Evaluate each system at every point.
+    3. Per point: the mean, standard deviation and central 95 % of those outputs.
+    """
+    outputs = np.full(optima_gf.shape, np.nan)
+    for row, optima in enumerate(optima_gf):
+        present = np.isfinite(optima)
+        if present.any():
+            table = points[present].reset_index(drop=True)
+            margins = optima[present]
+            table = table.assign(sm_gf=margins, sm_pct=safety_margin_pct(margins, table["weight_gf"], table["cof"]))
+            (system,) = design_with(table, DesignSets(sets.ft, sets.fn, output_grid(margins)), (smoothing,))
+            outputs[row] = predict_margins(system, points)
+        if progress is not None:
+            progress(row + 1, len(optima_gf))
+    return _spread_table(points, outputs)
+
+
+def _spread_table(points: pd.DataFrame, outputs: np.ndarray) -> pd.DataFrame:
+    """Step 3 of both spreads over the resamples that gave a design (the finite rows of
+    ``outputs``; a resample of the subjects without any margin gives none), and their count."""
+    designed = outputs[np.isfinite(outputs).all(axis=1)]
+    count = len(designed)
+    if count:
+        low, high = np.quantile(designed, SPREAD_LEVELS, axis=0)
+        mean = designed.mean(axis=0)
+    else:
+        low = high = mean = np.full(len(points), np.nan)
     return pd.DataFrame(
         {
             "weight_gf": points["weight_gf"],
             "cof": points["cof"],
             "human_sm_gf": points["sm_gf"],
-            "mean_sm_gf": outputs.mean(axis=0),
-            "sd_sm_gf": outputs.std(axis=0, ddof=1) if resamples > 1 else np.zeros(len(points)),
+            "mean_sm_gf": mean,
+            "sd_sm_gf": designed.std(axis=0, ddof=1) if count > 1 else np.zeros(len(points)),
             "low_sm_gf": low,
             "high_sm_gf": high,
-            "resamples": resamples,
+            "resamples": count,
         }
     )

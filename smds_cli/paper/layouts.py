@@ -205,10 +205,9 @@ def design_layouts(design: Design) -> Layouts:
         ("Output surface on a 61 x 61 grid: falls as Ft_s or Fn_s grows", _monotonicity_layout(design)),
     ]
     if design.spread is not None:
-        title = f"Spread of the design over {int(design.spread['resamples'].iloc[0])} bootstrap resamples of the points"
         layouts.append(
             (
-                title,
+                design.spread_title,
                 displayed(
                     design.spread.drop(columns="resamples"),
                     {"cof": 2, "mean_sm_gf": 1, "sd_sm_gf": 1, "low_sm_gf": 1, "high_sm_gf": 1},

@@ -127,3 +127,53 @@ def point_intervals(
         low, high = interval(estimates, confidence, np.unique(subject).size)
         rows.append({"weight_gf": weight, "cof": cof, "ci_low_gf": low, "ci_high_gf": high})
     return pd.DataFrame(rows, columns=["weight_gf", "cof", "ci_low_gf", "ci_high_gf"])
+
+
+def _resampled_estimates(
+    margins_gf: np.ndarray,
+    subject: np.ndarray,
+    counts: np.ndarray,
+    estimator: str,
+    lowest: int,
+    resolution_gf: float,
+    quantile: float,
+) -> np.ndarray:
+    """Step 2 by the named estimator: one estimate per row of ``counts``."""
+    if estimator == "quantile":
+        return quantile_resamples(margins_gf, subject, counts, quantile)
+    return lowest_average_resamples(margins_gf, subject, counts, lowest, resolution_gf)
+
+
+def resampled_optima(
+    ok_trials: pd.DataFrame,
+    points: pd.DataFrame,
+    estimator: str,
+    resamples: int,
+    seed: int,
+    lowest: int = 14,
+    resolution_gf: float = 1.0,
+    quantile: float = 0.2,
+) -> np.ndarray:
+    """Steps 1-2 for a table of points: a (resamples, points) array of each point's optimum in
+    each resample of the subjects (``points``: columns ``weight_gf, cof``, in any order).
+
+    The subjects drawn are those of ``ok_trials`` (columns ``subject, weight_gf, cof, sm_gf``)
+    with the draws of :func:`point_intervals` for the same seed, so its intervals are the
+    expanded percentile intervals of these columns. NaN where a resample drew none of a point's
+    subjects, and in every row of a point without trials.
+    """
+    optima = np.full((resamples, len(points)), np.nan)
+    if ok_trials.empty:
+        return optima
+    subjects, subject_index = np.unique(ok_trials["subject"].astype(str), return_inverse=True)
+    counts = subject_counts(subjects.size, resamples, seed)
+    grouped = ok_trials.assign(_subject=subject_index).groupby(["weight_gf", "cof"], sort=False)
+    at_point = {(float(weight), float(cof)): rows for (weight, cof), rows in grouped}
+    for column, point in enumerate(zip(points["weight_gf"].astype(float), points["cof"].astype(float))):
+        rows = at_point.get(point)
+        if rows is not None:
+            margins, subject = rows["sm_gf"].to_numpy(float), rows["_subject"].to_numpy()
+            optima[:, column] = _resampled_estimates(
+                margins, subject, counts, estimator, lowest, resolution_gf, quantile
+            )
+    return optima

@@ -1,11 +1,16 @@
 """smds build-fis, alone and end to end with analyze --bootstrap, compare, fis show and simulate;
-options checked before anything is written; one-line errors."""
+the bootstrap of the points and of analyze's subjects; options checked before anything is
+written; one-line errors."""
 
 import json
 
 import pytest
 
 from smds_cli.datasets import dataset_path
+from smds_cli.design.sets import DesignSettings, training_points
+from smds_cli.trials.bootstrap import interval, resampled_optima
+from smds_cli.trials.human_table import read_human_table
+from smds_cli.trials.trial_table import read_trial_table
 
 PAPER_TABLE = dataset_path("paper", "human_optimum.csv")
 
@@ -64,9 +69,55 @@ def test_build_fis_json_reports_both_methods_and_monotonicity(run, tmp_path):
 
 
 def test_bootstrap_spread_is_shown(run, tmp_path):
-    result = run("build-fis", PAPER_TABLE, "--out", tmp_path / "s.json", "--bootstrap", "5", "--seed", "2")
+    result = run(
+        "build-fis",
+        PAPER_TABLE,
+        "--out",
+        tmp_path / "s.json",
+        "--bootstrap",
+        "5",
+        "--seed",
+        "2",
+        "--format",
+        "markdown",
+    )
     assert result.exit_code == 0, result.output
-    assert "Spread of the design over 5 bootstrap resamples" in result.stdout
+    assert "Spread of the design over 5 bootstrap resamples of the points" in result.stdout
+    assert "(design sensitivity), not the human optima's uncertainty (--trials gives that)" in result.stdout
+
+
+def test_subject_bootstrap_from_the_demo_analysis(run, tmp_path, demo_analysis):
+    arguments = ["build-fis", demo_analysis / "optimum.csv", "--out", tmp_path / "s.json", "--bootstrap", "20"]
+    arguments += ["--trials", demo_analysis / "trials.csv", "--seed", "4"]
+    shown = run(*arguments, "--format", "markdown")
+    assert shown.exit_code == 0, shown.output
+    assert "Spread of the design over 20 bootstrap resamples of the subjects (lowest14 optima" in shown.stdout
+    assert "note: the lowest-14 average of a resample" in shown.stderr
+    data = json.loads(run(*arguments, "--format", "json").stdout)  # the seed's repeat: tests/design
+    assert data["spread_of"] == "subjects" and len(data["spread"]) == 15
+    assert all(row["resamples"] == 20 and row["sd_sm_gf"] > 0 for row in data["spread"])
+
+
+def test_the_subject_resamples_are_analyzes(demo_analysis):
+    # analyze --bootstrap 200 --seed 4 wrote each point's interval; the same draws of the
+    # subjects, as build-fis --trials --seed 4 makes them, give the same intervals.
+    human = read_human_table(demo_analysis / "optimum.csv")
+    points = training_points(human, DesignSettings())
+    trials = read_trial_table(demo_analysis / "trials.csv")
+    optima = resampled_optima(trials.ok, points, "lowest14", 200, seed=4)
+    for column, point in enumerate(points.itertuples(index=False)):
+        assert interval(optima[:, column], 0.95, 14) == pytest.approx((point.ci_low_gf, point.ci_high_gf))
+
+
+def test_trials_that_do_not_match_give_one_line(run, tmp_path, demo_analysis):
+    trials = demo_analysis / "trials.csv"
+    result = run("build-fis", PAPER_TABLE, "--out", tmp_path / "s.json", "--bootstrap", "5", "--trials", trials)
+    assert result.exit_code == 1 and len(result.stderr.strip().splitlines()) == 1
+    assert "at 300 gf / 0.55 its 70 ok trial(s) give a lowest14 optimum of 45.68 gf" in result.stderr
+    optimum = demo_analysis / "optimum.csv"
+    result = run("build-fis", optimum, "--out", tmp_path / "s.json", "--bootstrap", "5", "--trials", optimum)
+    assert result.exit_code == 1 and "missing column(s) subject" in result.stderr
+    assert list(tmp_path.iterdir()) == []
 
 
 @pytest.mark.parametrize(
@@ -77,6 +128,9 @@ def test_bootstrap_spread_is_shown(run, tmp_path):
         (["--tune", "--smoothing", "2"], "give one of them"),
         (["--smoothing", "-1"], "smoothing must be a positive number"),
         (["--fn-sets", "2"], "fn_sets must be at least 3"),
+        (["--trials", "absent.csv"], "--trials needs --bootstrap N"),
+        (["--bootstrap", "5", "--estimator", "quantile"], "--estimator needs --trials"),
+        (["--bootstrap", "5", "--trials", "absent.csv", "--out", "a.fis"], "--out a.fis: expected a .json file name"),
     ],
 )
 def test_options_are_checked_before_anything_is_written(run, tmp_path, monkeypatch, arguments, message):

@@ -1,6 +1,7 @@
 """Designing an SMDS from human margins: the paper's Ft_s sets, the default beating the paper's
 SMDS without overfitting, monotone surfaces on random human tables, the closed loop, the
-bootstrap spread, determinism, bad tables and the output files."""
+bootstrap spread of the points and of the subjects, determinism, bad tables and trial tables,
+and the output files."""
 
 import numpy as np
 import pandas as pd
@@ -11,14 +12,16 @@ from hypothesis import strategies as st
 from smds_cli.control.closed_loop import GraspSettings, grasp_summary, simulate_grasp
 from smds_cli.datasets import dataset_path
 from smds_cli.design.build import build_fis, check_output_paths, write_system_files
-from smds_cli.design.fit import error_figures
+from smds_cli.design.fit import error_figures, predict_margins
 from smds_cli.design.monotone import surface_monotonicity
 from smds_cli.design.sets import DesignSettings, design_sets, training_points
 from smds_cli.design.validation import design_spread, design_with
-from smds_cli.errors import DesignError, OutputError
+from smds_cli.errors import DesignError, InputDataError, OutputError
 from smds_cli.fuzzy.loading import load_fis
+from smds_cli.trials.bootstrap import resampled_optima
 from smds_cli.trials.human_table import read_human_table, validate_human_table
-from smds_cli.trials.margins import safety_margin_pct
+from smds_cli.trials.margins import lower_quantile, safety_margin_pct
+from smds_cli.trials.trial_table import validate_trial_table
 
 PAPER_SMDS_MAE_GF = 5.449  # the paper's SMDS on its 15 human points (Tables 3 and 9), MATLAB-exact
 
@@ -148,3 +151,109 @@ def test_output_files_are_written_both_or_neither(tmp_path, paper_system):
     cases = np.array([[300.0, 400.0], [900.0, 1607.0]])
     for path in written:
         assert load_fis(path).evaluate(cases) == pytest.approx(paper_system.evaluate(cases))
+
+
+def paper_trials(human, subject_offsets_gf=None, repetition_offsets_gf=(-1, 0, 0, 1, 2)):
+    """A trials.csv behind the paper's table: 14 subjects x 5 repetitions at each of its 20
+    points; at an ok point subject s lifts with margins Table 3 + offset_s + each repetition's
+    offset, at an OL point every trial is saturated."""
+    offsets = np.zeros(14) if subject_offsets_gf is None else np.asarray(subject_offsets_gf, float)
+    rows = []
+    for point in human.itertuples(index=False):
+        for s, offset in enumerate(offsets):
+            for r, extra in enumerate(repetition_offsets_gf):
+                ok = point.status == "ok"
+                margin = point.sm_gf + offset + extra if ok else np.nan
+                rows.append(
+                    (
+                        f"t{len(rows)}",
+                        f"E{s + 1}",
+                        point.weight_gf,
+                        point.cof,
+                        r + 1,
+                        "ok" if ok else "saturated",
+                        margin,
+                    )
+                )
+    return validate_trial_table(
+        pd.DataFrame(rows, columns=["trial_id", "subject", "weight_gf", "cof", "repetition", "status", "sm_gf"])
+    )
+
+
+def test_identical_subjects_give_zero_spread(human, paper_system):
+    # Every subject lifts with Table 3 + (-1, 0, 0, 1, 2) gf: the lowest-14 average of those
+    # margins is Table 3 + (-1 + 0 + 0 + 1 + 2) / 5 = Table 3 + 0.4 gf, and any draw of the
+    # subjects repeats the same five values in the same proportions, so every resample is that
+    # table: the designs are all the full design, sd 0, mean = low = high = its output.
+    table = human.assign(sm_gf=human["sm_gf"] + 0.4)
+    trials = paper_trials(human)
+    design = build_fis(table, DesignSettings(bootstrap=6, seed=3), paper_system, trials=trials)
+    spread = design.spread
+    predicted = predict_margins(design.system, training_points(table, DesignSettings()))
+    assert design.spread_of == "subjects" and "resamples of the subjects" in design.spread_title
+    assert len(spread) == 15 and (spread["resamples"] == 6).all()
+    assert spread["sd_sm_gf"].to_numpy() == pytest.approx(np.zeros(15), abs=1e-9)  # the mean's last bit
+    for column in ("mean_sm_gf", "low_sm_gf", "high_sm_gf"):
+        assert spread[column].to_numpy() == pytest.approx(predicted, abs=1e-9)
+    assert design.notes and "--estimator quantile" in design.notes[0]
+
+
+def test_the_subject_spread_is_seeded_and_takes_the_estimator(human, paper_system):
+    # Subjects lift 0-13 gf above Table 3: resamples differ, so the spread is not zero, the same
+    # seed repeats it and another seed does not.
+    trials = paper_trials(human, subject_offsets_gf=np.arange(14))
+    ok = trials.ok
+    robust = human.copy()
+    for index, point in human[human["status"] == "ok"].iterrows():
+        at = ok[(ok["weight_gf"] == point.weight_gf) & (ok["cof"] == point.cof)]["sm_gf"].to_numpy()
+        robust.loc[index, "sm_gf"] = lower_quantile(at, 0.2)
+    settings = DesignSettings(bootstrap=5, seed=1, estimator="quantile")
+    first, again = (build_fis(robust, settings, None, trials=trials) for _ in range(2))
+    other = build_fis(robust, DesignSettings(bootstrap=5, seed=2, estimator="quantile"), None, trials=trials)
+    pd.testing.assert_frame_equal(first.spread, again.spread)
+    assert not first.spread["mean_sm_gf"].equals(other.spread["mean_sm_gf"])
+    assert (first.spread["sd_sm_gf"] > 0).all() and first.notes == ()
+    assert "quantile optima" in first.spread_title
+
+
+def test_a_point_missing_from_a_resample_is_left_out_of_its_table(human):
+    # Only E1 was measured at 300 gf / 0.75 (its other trials are dropped): a resample without
+    # E1 has no margin there (about a third of them: (13/14)^14 = 0.35), yet every design is
+    # evaluated at every point.
+    trials = paper_trials(human)
+    kept = trials.trials[
+        ~((trials.trials["weight_gf"] == 300) & (trials.trials["cof"] == 0.75)) | (trials.trials["subject"] == "E1")
+    ]
+    table = human.assign(sm_gf=human["sm_gf"] + 0.4)
+    table.loc[0, "n_used"] = 5
+    design = build_fis(table, DesignSettings(bootstrap=8, seed=0), None, trials=validate_trial_table(kept))
+    optima = resampled_optima(kept[kept["status"] == "ok"], training_points(table, DesignSettings()), "lowest14", 8, 0)
+    assert 0 < np.isnan(optima[:, 0]).sum() < 8 and np.isfinite(optima[:, 1:]).all()
+    assert np.isfinite(design.spread[["mean_sm_gf", "sd_sm_gf", "low_sm_gf", "high_sm_gf"]].to_numpy()).all()
+    assert (design.spread["resamples"] == 8).all()
+
+
+def test_trials_that_are_not_the_tables_are_refused(human):
+    trials = paper_trials(human)
+    table = human.assign(sm_gf=human["sm_gf"] + 0.4)
+    with pytest.raises(DesignError, match=r"--trials needs --bootstrap N"):
+        build_fis(table, DesignSettings(), trials=trials)
+    with pytest.raises(DesignError, match=r"--estimator needs --trials"):
+        build_fis(table, DesignSettings(bootstrap=5, estimator="quantile"))
+    with pytest.raises(DesignError, match="estimator must be one of lowest14, quantile"):
+        DesignSettings(estimator="median")
+    settings = DesignSettings(bootstrap=5)
+    with pytest.raises(InputDataError, match=r"no trial at 900 gf / 0.07, a point of the human table"):
+        build_fis(table, settings, trials=validate_trial_table(trials.trials.iloc[:-70]))
+    with pytest.raises(InputDataError, match=r"trials at 900 gf / 0.07, a point the human table does not have"):
+        build_fis(table.iloc[:-1], settings, trials=trials)
+    with pytest.raises(
+        InputDataError,
+        match=r"300 gf / 0.75 its 70 ok trial\(s\) give a lowest14 optimum of 33.40 gf, but the human table has 33.00",
+    ):
+        build_fis(human, settings, trials=trials)
+    with pytest.raises(InputDataError, match=r"give a quantile optimum .* --estimator must be that run's"):
+        build_fis(table, DesignSettings(bootstrap=5, estimator="quantile"), trials=trials)
+    fewer = table.assign(n_used=69)
+    with pytest.raises(InputDataError, match=r"70 ok trial\(s\) .* from 69"):
+        build_fis(fewer, settings, trials=trials)
