@@ -70,9 +70,12 @@ def mamdani_systems(draw, shapes=None, methods: bool = True) -> FuzzySystem:
     for _ in range(draw(st.integers(1, 8))):
         antecedent = tuple(draw(st.integers(-len(v.terms), len(v.terms))) for v in inputs)
         consequent = tuple(draw(st.integers(-len(v.terms), len(v.terms))) for v in outputs)
-        # Normal floats only: a subnormal weight leaves its products a few digits of precision, and
-        # MATLAB's sampled sums and the clipped centroid then differ past the 1e-9 the tests hold.
-        weight = draw(st.sampled_from([1.0, 1.0, 0.5, 0.25, draw(st.floats(0, 1, allow_subnormal=False))]))
+        # Weights of 0 or from 1e-250: a weight within a few hundred binary orders of the smallest
+        # normal double (2.2e-308, which hypothesis found) leaves its products of memberships
+        # subnormal, with a few digits of precision, and MATLAB's sampled sums and the clipped
+        # centroid then differ past the 1e-9 the tests hold (5.6e-9 measured).
+        small = draw(st.one_of(st.just(0.0), st.floats(1e-250, 1)))
+        weight = draw(st.sampled_from([1.0, 1.0, 0.5, 0.25, small]))
         rules.append(Rule(antecedent, consequent, weight, draw(st.sampled_from(["and", "or"]))))
     options = {}
     if methods:

@@ -17,7 +17,7 @@ from smds_cli.cli.console import (
     refuse_other_mode_options,
 )
 from smds_cli.control.closed_loop import GRASP_COFS, GraspSettings, grasp_summary, simulate_grasp
-from smds_cli.control.lifting import PAPER_COFS, PAPER_WEIGHTS_GF, simulate_lift
+from smds_cli.control.lifting import PAPER_COFS, PAPER_WEIGHTS_GF, check_cofs, check_lift, simulate_lift
 from smds_cli.fuzzy.loading import load_fis
 from smds_cli.paper.layouts import grasp_layouts, lift_layouts
 
@@ -29,8 +29,12 @@ def simulate(
         SimulationMode,
         typer.Option(help="lift: Tables 7-8 (Figure 14); grasp: the closed loop of Table 6 and Figures 12-13."),
     ] = SimulationMode.lift,
-    weights: Annotated[str | None, typer.Option(help="lift: object weights in gf, comma-separated.")] = None,
-    cofs: Annotated[str | None, typer.Option("--cofs", help="lift: coefficients of friction, comma-separated.")] = None,
+    weights: Annotated[
+        str | None, typer.Option(help="lift: object weights in gf, comma-separated, each in (0, 1e6].")
+    ] = None,
+    cofs: Annotated[
+        str | None, typer.Option("--cofs", help="lift: coefficients of friction, comma-separated, each in (0, 2].")
+    ] = None,
     cof: Annotated[str | None, typer.Option("--cof", help="grasp: one CoF or a comma-separated list.")] = None,
     initial_grip_gf: Annotated[float | None, typer.Option(help="grasp: grip force at the start (20).")] = None,
     step_s: Annotated[float | None, typer.Option(help="grasp: time per control step (0.2).")] = None,
@@ -55,14 +59,17 @@ def simulate(
     refuse_other_mode_options(mode.value, {"lift": {"--weights": weights, "--cofs": cofs}, "grasp": grasp_options})
     system = load_fis(fis)
     if mode is SimulationMode.lift:
-        lift = simulate_lift(
-            system, parse_numbers(weights, "--weights", PAPER_WEIGHTS_GF), parse_numbers(cofs, "--cofs", PAPER_COFS)
+        weights_gf, frictions = check_lift(
+            parse_numbers(weights, "--weights", PAPER_WEIGHTS_GF),
+            parse_numbers(cofs, "--cofs", PAPER_COFS),
+            ("--weights", "--cofs"),
         )
+        lift = simulate_lift(system, weights_gf, frictions)
         emit(lift, lift_layouts(lift), fmt, out, inputs(fis))
         return
     given = {name.lstrip("-").replace("-", "_"): value for name, value in grasp_options.items() if value is not None}
     settings = GraspSettings(**{k: v for k, v in given.items() if k != "cof"})
-    series = simulate_grasp(system, parse_numbers(cof, "--cof", GRASP_COFS), settings)
+    series = simulate_grasp(system, check_cofs(parse_numbers(cof, "--cof", GRASP_COFS), "--cof"), settings)
     summary = grasp_summary(series, settings)
     layouts = grasp_layouts(series, summary)
     tidy = series if fmt is OutputFormat.csv else {"series": series, "summary": summary}

@@ -7,7 +7,8 @@ for it. The policies:
 
 - ``matlab`` (the default): evaluate as it is, flag it and warn;
 - ``clip``: evaluate the nearest end of the range instead, flag it and warn;
-- ``nan``: evaluate nothing for that case: its outputs are NaN, flagged and warned;
+- ``nan``: evaluate nothing for that case: its outputs are NaN, flagged and warned (as outside
+  its range only, never as a case where no rule fired);
 - ``error``: raise :class:`~smds_cli.errors.InputDataError` naming the first such value.
 """
 
@@ -94,7 +95,13 @@ def overflow_error(system: FuzzySystem, output: int, row: int) -> InputDataError
 def warn_flags(
     system: FuzzySystem, out_of_range: np.ndarray, no_rule_fired: np.ndarray, inputs: np.ndarray, policy: str = "matlab"
 ) -> None:
-    """One warning per input with values outside its range, one per output where no rule fired."""
+    """One warning per input with values outside its range, one per output where no rule fired.
+
+    Under policy "nan" a case with an input outside its range is NaN whatever fired, so it is
+    not counted as "no rule fired ... set to the middle of its range": that is not its output.
+    """
+    if policy == "nan":
+        no_rule_fired = no_rule_fired & ~out_of_range.any(axis=1, keepdims=True)
     for i in np.flatnonzero(out_of_range.any(axis=0)):
         variable = system.inputs[i]
         bad = inputs[out_of_range[:, i], i]

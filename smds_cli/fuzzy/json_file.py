@@ -17,7 +17,12 @@ named by its 1-based index (negative for NOT), which the writer uses where a nam
 say which term is meant (two terms of one variable sharing a name, as MATLAB allows). Infinite
 parameters are written as the strings "inf" and "-inf"; every other number must be finite
 (JSON's NaN and Infinity, and numbers past 1.8e308, are refused), and ``points`` lies in
-2..100,000.
+2..100,000. A whole number may be written in any JSON number form (``1e5`` is 100000, ``2.0`` a
+term index of 2): JSON numbers have no integer type, and the .fis reader takes ``NumMFs=3.0``.
+
+Every object is checked against the keys the writer emits: a key given twice (which value
+was meant?) and a key the format does not have (a misspelt ``"weigth"`` would otherwise be
+ignored and the default used) are errors naming the key's path.
 """
 
 from __future__ import annotations
@@ -124,6 +129,66 @@ def system_to_dict(system: FuzzySystem) -> dict[str, Any]:
     }
 
 
+# The keys the writer emits, in its order; no others are read.
+_SETTING_KEYS = ("format", "version", "name", "type", "description", *DEFAULT_METHODS, "points")
+SYSTEM_KEYS = (*_SETTING_KEYS, "inputs", "outputs", "rules")
+VARIABLE_KEYS = ("name", "unit", "range", "terms")
+TERM_KEYS = ("name", "label", "shape", "params")
+RULE_KEYS = ("if", "then", "connective", "weight")
+
+
+class _Object(dict):
+    """A parsed JSON object that remembers the keys its text gave more than once, with every
+    value given (the dict itself keeps the last, as :func:`json.loads` does)."""
+
+    repeated: dict[str, list[Any]] = {}
+
+
+def _object_pairs(pairs: list[tuple[str, Any]]) -> _Object:
+    """``object_pairs_hook`` for :func:`json.loads`: keep the repeats for :func:`_check_keys`,
+    which names them with their path (the hook itself does not know where it is)."""
+    data = _Object(pairs)
+    if len(data) != len(pairs):
+        values: dict[str, list[Any]] = {}
+        for key, value in pairs:
+            values.setdefault(key, []).append(value)
+        data.repeated = {key: given for key, given in values.items() if len(given) > 1}
+    return data
+
+
+def _key_at(where: str, key: str) -> str:
+    """The path of ``key`` in the object at ``where``; an odd key (a newline, 4,000
+    characters) is quoted and cut short, so the message stays one line."""
+    shown = key if key.isprintable() and 0 < len(key) <= 60 else _shown(key)
+    return f"{where} {shown}" if where.endswith(":") else f"{where}.{shown}"
+
+
+def _refuse_repeated(data: Any, where: str) -> None:
+    for key, given in getattr(data, "repeated", {}).items():
+        values = ", then ".join(_shown(value) for value in given)
+        raise FisFormatError(f"{_key_at(where, key)}: repeated key ({values}); expected each key once")
+
+
+def _check_keys(data: Any, allowed: tuple[str, ...], where: str) -> None:
+    """Refuse a repeated or unknown key of the object at ``where`` (a non-object is left to
+    :func:`_get`, which says what was expected)."""
+    if not isinstance(data, dict):
+        return
+    _refuse_repeated(data, where)
+    for key in data:
+        if key not in allowed:
+            raise FisFormatError(f"{_key_at(where, key)}: unknown key; expected one of {', '.join(allowed)}")
+
+
+def _whole(value: Any) -> int | None:
+    """A JSON number with a whole value as an int (``1e5`` is 100000), else None."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, int):
+        return value
+    return int(value) if isinstance(value, float) and value.is_integer() else None
+
+
 _KINDS = {str: "a string", int: "a whole number", list: "a list", dict: "an object", bool: "true or false"}
 
 
@@ -144,6 +209,7 @@ def _get(data: dict, key: str, where: str, kind: type | tuple[type, ...], defaul
 
 
 def _variable_in(data: dict, where: str) -> Variable:
+    _check_keys(data, VARIABLE_KEYS, where)
     name = _get(data, "name", where, str)
     low_high = _get(data, "range", where, list)
     if len(low_high) != 2:
@@ -151,6 +217,7 @@ def _variable_in(data: dict, where: str) -> Variable:
     terms = []
     for k, term in enumerate(_get(data, "terms", where, list)):
         at = f"{where}.terms[{k}]"
+        _check_keys(term, TERM_KEYS, at)
         params = tuple(_number_in(p, f"{at}.params[{j}]") for j, p in enumerate(_get(term, "params", at, list)))
         terms.append(
             Term(_get(term, "name", at, str), _get(term, "shape", at, str), params, _get(term, "label", at, str, ""))
@@ -161,9 +228,10 @@ def _variable_in(data: dict, where: str) -> Variable:
 
 def _literal_index(variable: Variable, literal: Any) -> int | None:
     """The signed 1-based term index a rule literal names, or None: an exact name first, then
-    "not NAME", then an integer index (negative for NOT)."""
-    if isinstance(literal, int) and not isinstance(literal, bool):
-        return literal if abs(literal) <= len(variable.terms) else None
+    "not NAME", then a whole-number index (negative for NOT)."""
+    index = _whole(literal)
+    if index is not None:
+        return index if abs(index) <= len(variable.terms) else None
     if not isinstance(literal, str):
         return None
     names = [t.name for t in variable.terms]
@@ -179,6 +247,7 @@ def _literal_index(variable: Variable, literal: Any) -> int | None:
 
 def _literal_in(variables: list[Variable], side: dict, where: str) -> tuple[int, ...]:
     by_name = {v.name: v for v in variables}
+    _refuse_repeated(side, where)
     for name in side:
         if name not in by_name:
             raise FisFormatError(f"{where}: no variable {name!r} (expected one of {', '.join(by_name)})")
@@ -197,10 +266,15 @@ def _literal_in(variables: list[Variable], side: dict, where: str) -> tuple[int,
 
 
 def _points_in(data: dict, source: str) -> int:
-    points = _get(data, "points", f"{source}:", int, 101)
+    """The sample count: a whole number (``1e5`` too) from MIN_POINTS to MAX_POINTS."""
+    value = data.get("points", 101)
+    points = _whole(value)
+    if points is None:
+        raise FisFormatError(f"{source}: points: expected a whole number, but got {_shown(value)}")
     if not MIN_POINTS <= points <= MAX_POINTS:
         expected = f"{MIN_POINTS} to {MAX_POINTS:,} samples"
-        raise FisFormatError(f"{source}: points: expected {expected}, but got {_shown(points)}")
+        shown = _shown(points if abs(points) < 10**16 else value)  # 1e300, not its 301 digits
+        raise FisFormatError(f"{source}: points: expected {expected}, but got {shown}")
     return points
 
 
@@ -219,6 +293,7 @@ def _rules_in(data: dict, inputs: list[Variable], outputs: list[Variable], sourc
     rules = []
     for r, rule in enumerate(_get(data, "rules", f"{source}:", list)):
         where = f"{source}: rules[{r}]"
+        _check_keys(rule, RULE_KEYS, where)
         rules.append(
             Rule(
                 _literal_in(inputs, _get(rule, "if", where, dict), f"{where}.if"),
@@ -238,6 +313,7 @@ def system_from_dict(data: Any, source: str = "<json>") -> FuzzySystem:
     if version != VERSION or isinstance(version, bool):
         raise FisFormatError(f"{source}: expected version {VERSION}, but got {_shown(version)}")
     top = f"{source}:"
+    _check_keys(data, SYSTEM_KEYS, top)
     inputs = [_variable_in(v, f"{source}: inputs[{i}]") for i, v in enumerate(_get(data, "inputs", top, list))]
     outputs = [_variable_in(v, f"{source}: outputs[{i}]") for i, v in enumerate(_get(data, "outputs", top, list))]
     rules = _rules_in(data, inputs, outputs, source)
@@ -265,7 +341,7 @@ def _refuse_constant(name: str) -> None:
 def loads(text: str, source: str = "<json>") -> FuzzySystem:
     """A system from smds JSON text; every problem is a :class:`FisFormatError` naming ``source``."""
     try:
-        data = json.loads(text, parse_constant=_refuse_constant)
+        data = json.loads(text, parse_constant=_refuse_constant, object_pairs_hook=_object_pairs)
     except json.JSONDecodeError as error:
         raise FisFormatError(f"{source}: line {error.lineno}: invalid JSON ({error.msg})") from None
     except FisFormatError as error:

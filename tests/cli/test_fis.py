@@ -83,3 +83,32 @@ def test_matlab_like_files_show_convert_and_evaluate(run, tmp_path):
     from_fis = run("fis", "eval", source, "--inputs", cases, "--format", "csv")
     from_json = run("fis", "eval", converted, "--inputs", cases, "--format", "csv")
     assert from_fis.exit_code == 0 and from_fis.stdout == from_json.stdout
+
+
+def test_eval_nan_policy_does_not_say_no_rule_fired(run, tmp_path):
+    cases = tmp_path / "cases.csv"
+    cases.write_text("Ft_s,Fn_s\n300,400\n-100,400\n")
+    nan = run("fis", "eval", "paper", "--inputs", cases, "--format", "csv", "--out-of-range", "nan")
+    assert nan.exit_code == 0 and nan.stdout.splitlines()[-1] == "-100.0,400.0,"
+    assert nan.stderr.splitlines() == [
+        "warning: 1 value(s) of input 'Ft_s' outside its range [0.0, 900.0] (first -100); outputs set to NaN"
+    ]
+    matlab = run("fis", "eval", "paper", "--inputs", cases, "--format", "csv")  # evaluated: none fired
+    assert "warning: no rule fired for output 'Sm_s' in 1 case(s)" in matlab.stderr
+
+
+def test_json_with_a_repeated_or_misspelt_key_is_one_error_line(run, tmp_path):
+    from smds_cli import load_fis
+    from smds_cli.fuzzy.json_file import dumps
+
+    text = dumps(load_fis("paper"))
+    for name, old, new, message in [
+        ("dup.json", '"points": 101,', '"points": 101, "points": 7,', "points: repeated key (101, then 7)"),
+        ("typo.json", '"weight": 1', '"weigth": 0.1', "rules[0].weigth: unknown key; expected one of if, then"),
+    ]:
+        path = tmp_path / name
+        path.write_text(text.replace(old, new, 1))
+        result = run("fis", "show", path)
+        assert result.exit_code == 1 and result.stdout == ""
+        lines = result.stderr.splitlines()
+        assert len(lines) == 1 and lines[0].startswith(f"error: {path}: {message}"), lines

@@ -62,3 +62,31 @@ def test_grasp_options_reach_the_loop(run, tmp_path):
     result = run("simulate", "--mode", "grasp", "--cof", "0.21", "--step-s", "0.1", "--format", "csv", "--out", out)
     assert result.exit_code == 0, result.output
     assert pd.read_csv(out)["time_s"].iloc[:3].tolist() == [0.0, 0.1, 0.2]
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("--weights", "1e308"), "--weights: expected values up to 1e+06 gf, but got 1e+308"),
+        (("--weights", "300,2e6"), "--weights: expected values up to 1e+06 gf, but got 2000000"),
+        (
+            ("--weights", "1e6", "--cofs", "1e-310"),
+            "--cofs: the slip grip W / (2 mu) of 1000000 gf at CoF 1e-310 is not a finite number; "
+            "expected CoFs of at least 1e-302 at this weight",
+        ),
+        (("--cofs", "3"), "--cofs: expected values up to 2, but got 3"),
+        (("--mode", "grasp", "--cof", "0.2,5"), "--cof: expected values up to 2, but got 5"),
+    ],
+)
+def test_weights_and_cofs_are_refused_naming_the_option(run, args, message):
+    # Before: --weights 1e308 gave "input 'Fn_s' in row 4 is not a finite number" and a numpy
+    # "overflow encountered in divide" warning.
+    result = run("simulate", *args)
+    assert result.exit_code == 1 and result.stdout == ""
+    assert result.stderr.splitlines() == [f"error: {message}"]
+
+
+def test_the_largest_weight_is_simulated_quietly(run):
+    result = run("simulate", "--weights", "1e6", "--cofs", "0.75", "--format", "csv")
+    assert result.exit_code == 0 and result.stderr == ""
+    assert result.stdout.splitlines()[1].startswith("1000000.0,0.75,666666.6666666")

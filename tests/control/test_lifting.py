@@ -60,3 +60,44 @@ def test_cells_past_the_fn_range_are_flagged_not_warned(paper_system):
     assert (flagged["fn_gf"] > 2800).all() and not lift[~lift["outside_range"]]["fn_gf"].gt(2800).any()
     with pytest.raises(InputDataError, match="expected values up to 2"):
         simulate_lift(paper_system, [300], [1e308])
+
+
+@pytest.mark.parametrize(
+    ("weights", "cofs", "message"),
+    [
+        ([1e308], [0.75], "weights: expected values up to 1e+06 gf, but got 1e+308"),
+        ([1_000_001], [0.75], "weights: expected values up to 1e+06 gf, but got 1000001"),
+        ([float("inf")], [0.75], "weights: expected positive numbers, but got inf"),
+        (
+            [300, 1e6],
+            [0.75, 1e-310],
+            "cofs: the slip grip W / (2 mu) of 1000000 gf at CoF 1e-310 is not a finite number; "
+            "expected CoFs of at least 1e-302 at this weight",
+        ),
+    ],
+)
+def test_weights_and_slip_grips_are_checked_without_numpy_warnings(paper_system, weights, cofs, message):
+    # Before: 1e308 gf passed, W / (2 mu) overflowed with a numpy warning, and the evaluator
+    # said "input 'Fn_s' in row 4 is not a finite number" of rows the user never gave.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(InputDataError) as raised:
+            simulate_lift(paper_system, weights, cofs)
+    assert str(raised.value) == message
+
+
+def test_the_largest_weight_at_the_smallest_cof_that_fits_is_evaluated(paper_system):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        lift = simulate_lift(paper_system, [1e6], [1e-302, 2.0])
+    assert lift["fn_gf"].tolist() == [5e307, 250_000.0] and lift["outside_range"].all()
+    assert lift["sm_gf"].tolist() == pytest.approx([256.73, 256.73], abs=0.005)  # the VH / TMM shoulders
+
+
+def test_check_lift_names_the_options_it_is_given():
+    from smds_cli.control.lifting import check_lift
+
+    with pytest.raises(InputDataError, match=r"^--weights: expected values up to 1e\+06 gf, but got 2000000$"):
+        check_lift([2e6], [0.5], ("--weights", "--cofs"))
+    with pytest.raises(InputDataError, match="^--cofs: the slip grip W / "):
+        check_lift([300, 900], [5e-324], ("--weights", "--cofs"))

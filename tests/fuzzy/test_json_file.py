@@ -125,3 +125,93 @@ def test_numbers_must_be_finite_and_fit_a_double(paper_system):
     data["outputs"][0]["range"] = [0, 10**400]
     with pytest.raises(FisFormatError, match="expected a number within"):
         system_from_dict(data, "bad.json")
+
+
+def _paper_text(paper_system, old: str, new: str) -> str:
+    """The paper's SMDS as the writer writes it, with one piece of text replaced."""
+    text = dumps(paper_system)
+    assert old in text
+    return text.replace(old, new, 1)
+
+
+REPEATED = "repeated key ({}); expected each key once"
+UNKNOWN = "unknown key; expected one of "
+SYSTEM_KEYS_TEXT = (
+    "format, version, name, type, description, and_method, or_method, implication, aggregation, defuzzification, "
+    "points, inputs, outputs, rules"
+)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ('"points": 101,', '"points": 101, "points": 7,', "points: " + REPEATED.format("101, then 7")),
+        ('"Ft_s": "VL",', '"Ft_s": "VL", "Ft_s": "L",', "rules[0].if.Ft_s: " + REPEATED.format("'VL', then 'L'")),
+        ('"unit": "gf"', '"unit": "gf", "unit": "N"', "inputs[0].unit: " + REPEATED.format("'gf', then 'N'")),
+        (
+            '"defuzzification": "centroid"',
+            '"defuzzificaton": "bisector"',
+            "defuzzificaton: " + UNKNOWN + SYSTEM_KEYS_TEXT,
+        ),
+        ('"weight": 1', '"weigth": 0.1', "rules[0].weigth: " + UNKNOWN + "if, then, connective, weight"),
+        ('"unit": "gf"', '"units": "gf"', "inputs[0].units: " + UNKNOWN + "name, unit, range, terms"),
+        (
+            '"label": "very light"',
+            '"lable": "x"',
+            "inputs[0].terms[0].lable: " + UNKNOWN + "name, label, shape, params",
+        ),
+        ('"points": 101,', '"points": 101, "a\\nb": 1,', "'a\\nb': " + UNKNOWN + SYSTEM_KEYS_TEXT),
+    ],
+)
+def test_repeated_and_unknown_keys_are_errors_naming_the_path(paper_system, old, new, message):
+    # Before: the later "points" (7) won, and a misspelt key was ignored (centroid, weight 1).
+    from smds_cli.fuzzy.json_file import loads
+
+    with pytest.raises(FisFormatError) as raised:
+        loads(_paper_text(paper_system, old, new), "bad.json")
+    assert str(raised.value) == f"bad.json: {message}"
+
+
+def test_every_key_the_writer_emits_is_read(paper_system):
+    from smds_cli.fuzzy.json_file import RULE_KEYS, SYSTEM_KEYS, TERM_KEYS, VARIABLE_KEYS
+
+    data = system_to_dict(paper_system)  # the paper's SMDS has units, labels and a description
+    assert set(data) == set(SYSTEM_KEYS)
+    assert {k for v in data["inputs"] + data["outputs"] for k in v} == set(VARIABLE_KEYS)
+    assert {k for v in data["inputs"] for t in v["terms"] for k in t} == set(TERM_KEYS)
+    assert {k for r in data["rules"] for k in r} == set(RULE_KEYS)
+
+
+@pytest.mark.parametrize(("written", "points"), [("1e5", 100_000), ("2.0", 2), ("101.0", 101), ("1E2", 100)])
+def test_points_may_be_any_json_number_with_a_whole_value(paper_system, written, points):
+    from smds_cli.fuzzy.json_file import loads
+
+    assert loads(_paper_text(paper_system, '"points": 101', f'"points": {written}'), "p.json").points == points
+
+
+@pytest.mark.parametrize(
+    ("written", "message"),
+    [
+        ("101.5", "bad.json: points: expected a whole number, but got 101.5"),
+        ('"101"', "bad.json: points: expected a whole number, but got '101'"),
+        ("true", "bad.json: points: expected a whole number, but got True"),
+        ("2e5", "bad.json: points: expected 2 to 100,000 samples, but got 200000"),
+        ("1e300", "bad.json: points: expected 2 to 100,000 samples, but got 1e+300"),
+        ("1e400", "bad.json: points: expected a whole number, but got inf"),
+    ],
+)
+def test_points_that_are_not_a_whole_number_in_range(paper_system, written, message):
+    from smds_cli.fuzzy.json_file import loads
+
+    with pytest.raises(FisFormatError) as raised:
+        loads(_paper_text(paper_system, '"points": 101', f'"points": {written}'), "bad.json")
+    assert str(raised.value) == message
+
+
+def test_a_term_index_may_be_a_whole_float_as_points_may(paper_system):
+    data = system_to_dict(paper_system)
+    data["rules"][0]["if"] = {"Ft_s": 2.0, "Fn_s": -3.0}
+    assert system_from_dict(data).rules[0].antecedent == (2, -3)
+    data["rules"][0]["if"] = {"Ft_s": 2.5}
+    with pytest.raises(FisFormatError, match=r"rules\[0\].if.Ft_s: expected a term name, .* but got 2.5"):
+        system_from_dict(data, "bad.json")

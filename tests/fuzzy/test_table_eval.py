@@ -35,3 +35,19 @@ def test_out_of_range_error_names_the_file_row(tmp_path, paper_system):
     with pytest.raises(InputDataError, match=r"in.csv: input 'Fn_s' in row 3 is 6429, outside its range"):
         evaluate_table(paper_system, path, out_of_range="error")
     assert evaluate_table(paper_system, path, out_of_range="nan")["Sm_s"].isna().tolist() == [False, True]
+
+
+def test_nan_rows_are_not_reported_as_no_rule_fired(tmp_path, paper_system):
+    # Ft_s = -100 fires no rule of the paper's SMDS; under "nan" that row is NaN, and only its
+    # being outside the range is reported.
+    import warnings
+
+    path = tmp_path / "in.csv"
+    path.write_text("Ft_s,Fn_s\n300,400\n-100,400\n")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = evaluate_table(paper_system, path, out_of_range="nan")
+    assert result["Sm_s"].isna().tolist() == [False, True]
+    assert [str(w.message) for w in caught] == [
+        "1 value(s) of input 'Ft_s' outside its range [0.0, 900.0] (first -100); outputs set to NaN"
+    ]
