@@ -35,3 +35,11 @@ def paper_lift_table() -> pd.DataFrame:
 @pytest.fixture(scope="session")
 def table1_margins() -> np.ndarray:
     return pd.read_csv(dataset_path("paper", "table1_margins.csv"), comment="#")["sm_gf"].to_numpy(float)
+
+
+@pytest.fixture(scope="session")
+def demo_set_analysis():
+    """The shipped demo trial set analysed with the defaults, once per session (read only)."""
+    from smds_cli.trials.analysis import analyse_trial_set
+
+    return analyse_trial_set(dataset_path("demo"))

@@ -157,7 +157,7 @@ def _trial_events(ax, values: dict) -> None:
             )
 
 
-def _gf(value: float) -> str:
+def force_text(value: float) -> str:
     """A force for a label: one decimal, or four digits when it is absurdly large."""
     return f"{value:.1f}" if abs(value) < 1e6 else f"{value:.4g}"
 
@@ -177,7 +177,7 @@ def _trial_rates_and_hold(ax, measures: TrialMeasures) -> None:
         ax.axvspan(start, end, color="tab:purple", alpha=0.10, label=f"static hold {start:.2f}-{end:.2f} s")
         hold = values.get("hold_grip_gf", np.nan)
         if np.isfinite(hold):
-            label = f"hold grip {_gf(hold)} gf (hold Sm {_gf(values['hold_sm_gf'])} gf)"
+            label = f"hold grip {force_text(hold)} gf (hold Sm {force_text(values['hold_sm_gf'])} gf)"
             ax.plot([start, end], [hold, hold], color="tab:purple", linewidth=2.5, label=label)
 
 

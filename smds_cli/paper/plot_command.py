@@ -20,6 +20,7 @@ from smds_cli.files import atomic_path, read_csv_table
 from smds_cli.fuzzy.loading import load_fis
 from smds_cli.output.benchmark_figures import plot_benchmark
 from smds_cli.output.figures import (
+    force_text,
     plot_closed_loop,
     plot_comparison,
     plot_control_surface,
@@ -147,7 +148,7 @@ def _trial_figure(trials: Path | None, trial_id: str | None, options: AnalysisOp
         title = f"Trial {row['trial_id']}: {rejected.status}: {rejected.reason}"
         return plot_trial(log, None, title="\n".join(textwrap.wrap(title, 95)))
     values = measures.values
-    heading = f"Trial {row['trial_id']}: {values['status']}, Sm = {values['sm_gf']:.5g} gf at lift-off"
+    heading = f"Trial {row['trial_id']}: {values['status']}, Sm = {force_text(values['sm_gf'])} gf at lift-off"
     if values["reason"]:
         heading += f": {values['reason']}"
     return plot_trial(log, measures, title="\n".join(textwrap.wrap(heading, 95)))

@@ -79,15 +79,24 @@ def test_design_and_estimator_figures(runs):
 
 
 def test_another_trial_set_is_named_and_an_interrupted_run_leaves_the_old_report(tmp_path, monkeypatch):
+    # The set has no trial at Table 1's point (300 gf / 0.55) and its first log is missing (the
+    # analysis rejects that trial): the trial figure is the first ok trial and the run finishes.
     import smds_cli.paper.reproduce as module
+    from smds_cli.trials.analysis import analyse_trial_set
     from tests.demo_sets import demo_subset
 
-    trials, _ = demo_subset(tmp_path / "set", count=6)
+    trials, manifest = demo_subset(tmp_path / "set", count=6, weight_gf=500, cof=0.75)
+    (trials / manifest["file"].iloc[0]).unlink()
     out = tmp_path / "report"
     report = reproduce(out, trials)
     text = (out / "report.md").read_text()
     assert f"Tables 3-4 from the trial set {trials}" in text and "synthetic" not in text.split("## Figures")[0]
     assert report.synthetic_trials is False
+    assert "![trial_liftoff](figures/trial_liftoff.png)" in text and (out / "figures" / "trial_liftoff.png").exists()
+    # With no trial giving a margin there is no trial to draw.
+    analysis = analyse_trial_set(trials)
+    none_ok = type(analysis)(analysis.trials.assign(status="missing"), analysis.optimum, analysis.subjects)
+    assert module._trial_figure(module.Report(), tmp_path, none_ok, trials, False) is False
     before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
 
     def interrupted(*args, **kwargs):
@@ -98,22 +107,3 @@ def test_another_trial_set_is_named_and_an_interrupted_run_leaves_the_old_report
         reproduce(out, trials)
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report", "set"]  # no staging folder left
-
-
-def test_a_trial_set_without_table1s_point_or_with_a_missing_log_still_reproduces(tmp_path):
-    # No trial at 300 gf / 0.55 and the first manifest row's log missing (the analysis rejects
-    # that trial): the trial figure is the first ok trial, and the run finishes.
-    import smds_cli.paper.reproduce as module
-    from smds_cli.trials.analysis import analyse_trial_set
-    from tests.demo_sets import demo_subset
-
-    trials, manifest = demo_subset(tmp_path / "set", count=3, weight_gf=500, cof=0.75)
-    (trials / manifest["file"].iloc[0]).unlink()
-    out = tmp_path / "report"
-    reproduce(out, trials)
-    text = (out / "report.md").read_text()
-    assert "![trial_liftoff](figures/trial_liftoff.png)" in text and (out / "figures" / "trial_liftoff.png").exists()
-    # With no trial giving a margin there is no trial to draw: the report says so.
-    analysis = analyse_trial_set(trials)
-    none_ok = type(analysis)(analysis.trials.assign(status="missing"), analysis.optimum, analysis.subjects)
-    assert module._trial_figure(module.Report(), tmp_path, none_ok, trials, False) is False

@@ -17,8 +17,8 @@ OL_POINTS = [(500, 0.07), (700, 0.14), (700, 0.07), (900, 0.14), (900, 0.07)]  #
 
 
 @pytest.fixture(scope="module")
-def demo():
-    return analyse_trial_set(dataset_path("demo"))
+def demo(demo_set_analysis):
+    return demo_set_analysis
 
 
 def test_table1_point_recovers_every_planted_margin(demo):

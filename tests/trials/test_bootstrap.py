@@ -1,15 +1,14 @@
 """The cluster bootstrap: resampled estimators equal the estimators on the resampled margins,
 seeded draws, zero width when nothing varies, the expanded levels, coverage on synthetic points
-of a known distribution, and intervals that hold the demo set's optima."""
+of a known distribution, intervals that hold the demo set's optima, and the resampled optima of
+a table of points."""
 
 import numpy as np
 import pandas as pd
 import pytest
 from scipy.stats import norm
 
-from smds_cli.datasets import dataset_path
 from smds_cli.errors import TrialSetError
-from smds_cli.trials.analysis import analyse_trial_set
 from smds_cli.trials.bootstrap import (
     interval,
     interval_levels,
@@ -17,6 +16,7 @@ from smds_cli.trials.bootstrap import (
     lowest_average_resamples,
     point_intervals,
     quantile_resamples,
+    resampled_optima,
     subject_counts,
 )
 from smds_cli.trials.margins import lower_quantile, lowest_weighted_average
@@ -108,8 +108,8 @@ def test_too_few_resamples_are_refused():
 
 
 @pytest.fixture(scope="module")
-def demo_trials():
-    return analyse_trial_set(dataset_path("demo")).trials
+def demo_trials(demo_set_analysis):
+    return demo_set_analysis.trials
 
 
 @pytest.mark.parametrize("estimator", ["lowest14", "quantile"])
@@ -136,3 +136,31 @@ def test_point_intervals_use_each_points_subjects():
     # which leaves the lowest-14 average (weights scale with k) unchanged: zero width.
     lowest = point_intervals(pd.concat([trials, lone]), "lowest14", 300, seed=1)
     assert lowest.iloc[1][["ci_low_gf", "ci_high_gf"]].tolist() == pytest.approx([125 / 3] * 2)
+
+
+def test_resampled_optima_are_the_point_intervals_resamples():
+    # Truth: every resample spelled out from the counts, as in the first test; a point nobody
+    # was measured at is NaN throughout, and a point only E3 was measured at is NaN exactly in
+    # the resamples that did not draw E3.
+    rng = np.random.default_rng(8)
+    margins, subject = clustered_margins(rng, 10.0, 5.0)
+    names = np.array([f"E{s + 1}" for s in subject])
+    trials = pd.concat(
+        [
+            pd.DataFrame({"weight_gf": 300.0, "cof": 0.55, "subject": names, "sm_gf": margins}),
+            pd.DataFrame({"weight_gf": 500.0, "cof": 0.55, "subject": "E3", "sm_gf": [40.0, 44.0]}),
+        ]
+    )
+    points = pd.DataFrame({"weight_gf": [500.0, 300.0, 900.0], "cof": [0.55, 0.55, 0.14]})
+    optima = resampled_optima(trials, points, "lowest14", 60, seed=2)
+    counts = subject_counts(SUBJECTS, 60, seed=2)  # subjects sorted as text: E1, E10, ..., E14, E2, ...
+    order = {name: k for k, name in enumerate(sorted({f"E{s + 1}" for s in range(SUBJECTS)}))}
+    index = np.array([order[n] for n in names])
+    spelled = [np.repeat(margins, counts[row][index]) for row in range(60)]
+    assert optima[:, 1] == pytest.approx([lowest_weighted_average(m).average_gf for m in spelled])
+    assert (np.isnan(optima[:, 0]) == (counts[:, order["E3"]] == 0)).all()
+    assert np.isfinite(optima[:, 0]).any() and np.isnan(optima[:, 2]).all()
+    robust = resampled_optima(trials, points, "quantile", 400, seed=1)[:, 1]
+    table = point_intervals(trials, "quantile", 400, seed=1)
+    assert interval(robust, 0.95, SUBJECTS) == pytest.approx(tuple(table.iloc[0][["ci_low_gf", "ci_high_gf"]]))
+    assert resampled_optima(trials.iloc[:0], points, "quantile", 5, 1).shape == (5, 3)
