@@ -174,19 +174,22 @@ def write_texts_together(texts: list[tuple[Path, str]], protected: Iterable[Path
     return [Path(path) for path, _ in texts]
 
 
-def check_output_file(path: str | os.PathLike, protected: Iterable[Path] = (), option: str = "") -> Path:
+def check_output_file(
+    path: str | os.PathLike, protected: Iterable[Path] = (), option: str = "", error: type[SmdsError] = OutputError
+) -> Path:
     """The checks a command makes on an output file before its work: not an input, not a
-    folder, and below a folder (or where one can be made); ``option`` names it in the error."""
+    folder, and below a folder (or where one can be made); ``option`` names it in the
+    ``error``."""
     target = Path(path)
     name = f"{option} {target}" if option else str(target)
     _check_not_input(target, protected)
     if target.is_dir():
-        raise OutputError(f"{name}: expected a file name for the output, but it is a folder")
+        raise error(f"{name}: expected a file name for the output, but it is a folder")
     folder = target.parent
     while not folder.exists() and folder != folder.parent:
         folder = folder.parent
     if not folder.is_dir():
-        raise OutputError(f"{name}: {folder} is not a folder")
+        raise error(f"{name}: {folder} is not a folder")
     return target
 
 

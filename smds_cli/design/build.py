@@ -23,7 +23,6 @@ design depends on which are present) or, given the trials behind the table, of t
 
 from __future__ import annotations
 
-import contextlib
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -49,7 +48,7 @@ from smds_cli.design.validation import (
     sweep,
 )
 from smds_cli.errors import DesignError
-from smds_cli.files import atomic_path
+from smds_cli.files import check_output_file, write_texts_together
 from smds_cli.fuzzy import fis_file, json_file
 from smds_cli.fuzzy.system import FuzzySystem
 from smds_cli.trials.bootstrap import resampled_optima
@@ -292,20 +291,9 @@ def check_output_paths(json_path: str | os.PathLike, fis_path: str | os.PathLike
     for path, suffix, option in ((Path(json_path), ".json", "--out"), (Path(fis_path), ".fis", "--fis-out")):
         if path.suffix.lower() != suffix:
             raise DesignError(f"{option} {path}: expected a {suffix} file name")
-        folder = path.parent
-        while not folder.exists() and folder != folder.parent:
-            folder = folder.parent
-        if not folder.is_dir():
-            raise DesignError(f"{option} {path}: {folder} is not a folder")
-        if path.is_dir():
-            raise DesignError(f"{option} {path}: is a folder, expected a file name")
+        check_output_file(path, option=option, error=DesignError)
 
 
 def write_system_files(system: FuzzySystem, json_path: str | os.PathLike, fis_path: str | os.PathLike) -> list[Path]:
     """Write the system as smds JSON and MATLAB .fis: both files, or neither if either fails."""
-    texts = [(Path(json_path), json_file.dumps(system)), (Path(fis_path), fis_file.dumps(system))]
-    with contextlib.ExitStack() as stack:
-        for path, text in texts:
-            temporary = stack.enter_context(atomic_path(path))
-            temporary.write_text(text, encoding="utf-8", newline="\n")
-    return [path for path, _ in texts]
+    return write_texts_together([(Path(json_path), json_file.dumps(system)), (Path(fis_path), fis_file.dumps(system))])

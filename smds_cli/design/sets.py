@@ -14,8 +14,8 @@ from smds_cli.design.partitions import optimal_clusters, partition, strictly_inc
 from smds_cli.errors import DesignError, InputDataError, check_settings
 from smds_cli.fuzzy.system import Variable
 from smds_cli.trials.human_table import usable_points
-from smds_cli.trials.margins import lower_quantile, lowest_weighted_average, round_half_away, slip_grip_force_gf
-from smds_cli.trials.optimum import ESTIMATORS, Estimator, OptimumOptions
+from smds_cli.trials.margins import round_half_away, slip_grip_force_gf
+from smds_cli.trials.optimum import ESTIMATORS, Estimator, OptimumOptions, estimate_optimum
 from smds_cli.trials.trial_table import TrialTable
 
 HEADROOM_BELOW = 0.2  # the output grid starts this share of the margins' spread below the smallest (>= 0)
@@ -139,17 +139,6 @@ def design_sets(points: pd.DataFrame, settings: DesignSettings) -> DesignSets:
     return DesignSets(ft, fn, output_grid(points["sm_gf"].to_numpy(float)))
 
 
-def point_optimum(margins_gf: np.ndarray, estimator: Estimator) -> float:
-    """A point's optimum as ``smds analyze`` takes it by default (lowest 14 at 1 gf, or the 20 %
-    quantile), NaN without margins."""
-    if margins_gf.size == 0:
-        return float("nan")
-    options = OptimumOptions()
-    if estimator == "quantile":
-        return lower_quantile(margins_gf, options.quantile)
-    return lowest_weighted_average(margins_gf, options.lowest, options.resolution_gf).average_gf
-
-
 def _check_same_points(human: pd.DataFrame, table: TrialTable) -> None:
     """The human table's points (every status) must be exactly those the trials were made at."""
     given = table.trials.dropna(subset=["weight_gf", "cof"])
@@ -176,7 +165,7 @@ def matched_trials(
     estimator = settings.resampled_estimator
     for point in points.itertuples(index=False):
         margins = ok.loc[(ok["weight_gf"] == point.weight_gf) & (ok["cof"] == point.cof), "sm_gf"].to_numpy(float)
-        optimum = point_optimum(margins, estimator)
+        optimum = estimate_optimum(margins, OptimumOptions(estimator=estimator))[0]
         agrees = abs(optimum - point.sm_gf) <= MATCH_TOLERANCE * max(1.0, abs(point.sm_gf))
         if margins.size != point.n_used or not agrees:
             raise InputDataError(

@@ -114,17 +114,12 @@ def point_intervals(
     quantile: float = 0.2,
 ) -> pd.DataFrame:
     """Each point's interval: columns ``weight_gf, cof, ci_low_gf, ci_high_gf`` (steps 1-3)."""
-    subjects, subject_index = np.unique(ok_trials["subject"].astype(str), return_inverse=True)
-    counts = subject_counts(subjects.size, resamples, seed)
+    points = ok_trials[["weight_gf", "cof"]].drop_duplicates()
+    optima = resampled_optima(ok_trials, points, estimator, resamples, seed, lowest, resolution_gf, quantile)
+    subjects_at = ok_trials.groupby(["weight_gf", "cof"], sort=False)["subject"].nunique()
     rows = []
-    for (weight, cof), rows_at in ok_trials.assign(_subject=subject_index).groupby(["weight_gf", "cof"], sort=False):
-        margins = rows_at["sm_gf"].to_numpy(float)
-        subject = rows_at["_subject"].to_numpy()
-        if estimator == "quantile":
-            estimates = quantile_resamples(margins, subject, counts, quantile)
-        else:
-            estimates = lowest_average_resamples(margins, subject, counts, lowest, resolution_gf)
-        low, high = interval(estimates, confidence, np.unique(subject).size)
+    for column, (weight, cof) in enumerate(zip(points["weight_gf"], points["cof"])):
+        low, high = interval(optima[:, column], confidence, int(subjects_at[(weight, cof)]))
         rows.append({"weight_gf": weight, "cof": cof, "ci_low_gf": low, "ci_high_gf": high})
     return pd.DataFrame(rows, columns=["weight_gf", "cof", "ci_low_gf", "ci_high_gf"])
 

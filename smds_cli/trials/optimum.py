@@ -65,8 +65,8 @@ def check_optimum_options(options: OptimumOptions) -> None:
             raise TrialSetError(f"{name} must lie between 0 and 1, but got {value}")
 
 
-def _estimate(margins_gf: np.ndarray, options: OptimumOptions) -> tuple[float, list[str]]:
-    """The point's optimum by the chosen estimator, and what to note about it."""
+def estimate_optimum(margins_gf: np.ndarray, options: OptimumOptions) -> tuple[float, list[str]]:
+    """The point's optimum by the chosen estimator (NaN without margins), and what to note about it."""
     if options.estimator == "quantile":
         note = f"{options.quantile:.0%} quantile of {margins_gf.size} margins"
         return lower_quantile(margins_gf, options.quantile), [note]
@@ -97,7 +97,7 @@ def _point_row(weight: float, cof: float, trials: pd.DataFrame, options: Optimum
         return {**row, "status": "OL", "note": f"{saturated} trial(s) reached the load cells' limit"}
     if ok.empty:
         return {**row, "status": "insufficient", "note": "no trial gave a margin"}
-    margin, notes = _estimate(ok["sm_gf"].to_numpy(float), options)
+    margin, notes = estimate_optimum(ok["sm_gf"].to_numpy(float), options)
     if saturated:
         notes.insert(0, f"{saturated} saturated trial(s) excluded")
     return {
