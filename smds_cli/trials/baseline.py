@@ -20,6 +20,11 @@ def baseline_mask(time_s: np.ndarray, baseline_s: float) -> np.ndarray:
     return time_s <= time_s[0] + baseline_s
 
 
+def baseline_samples(time_s: np.ndarray, baseline_s: float) -> int:
+    """How many samples :func:`baseline_mask` holds (time increases, so they are the first)."""
+    return int(np.searchsorted(time_s, time_s[0] + baseline_s, side="right"))
+
+
 def has_baseline(mask: np.ndarray) -> bool:
     """Whether a baseline mask holds enough samples to estimate a level and its noise."""
     return int(mask.sum()) >= MIN_BASELINE_SAMPLES

@@ -16,8 +16,9 @@ contact, the load-phase start):
    f = c (t - t0)^q (f tared: 0 before t0) is fitted by least squares to the force from
    ``ONSET_LOOKBACK_S`` before the crossing up to where it reaches ``ONSET_TOP_SHARE`` of its
    peak (at least ``ONSET_AFTER_S`` past the crossing): a coarse grid of ``COARSE_ONSETS`` onsets
-   times the powers ``ONSET_POWERS`` on ``COARSE_SAMPLES`` thinned samples (single precision: it
-   only picks a cell), a fine grid around its best (``FINE_SHARE`` of the onset step, a quarter
+   times the powers ``ONSET_POWERS`` on ``COARSE_SAMPLES`` thinned samples (on evenly spaced
+   samples from one table of powers per lag; otherwise in single precision: it only picks a
+   cell), a fine grid around its best (``FINE_SHARE`` of the onset step, a quarter
    of the power step) on ``FINE_SAMPLES``, and a parabola through the best onset's error and its
    neighbours'. Its t0 is the onset.
 
@@ -145,23 +146,75 @@ def reference_index(force: np.ndarray, baseline: int, stop: int) -> tuple[int, f
     return (baseline + below if below >= 0 else -1), float(force[peak])
 
 
-def threshold_crossing(rate: np.ndarray, reference: int, baseline: int, rate_hz: float) -> int:
-    """Step 2: from the reference back to where the rate last stayed at or below the baseline's
-    mean + ``ONSET_SD`` SD; the first sample of the run above it."""
-    resting = rate[:baseline]
-    threshold = float(resting.mean()) + ONSET_SD * max(float(resting.std()), rate_noise_floor(rate_hz))
-    return _last(rate[: reference + 1] <= threshold) + 1
+def _rate_between(force: np.ndarray, lo: int, hi: int, kernel: np.ndarray) -> np.ndarray:
+    """:func:`force_rate` at samples lo to hi - 1 alone (zeros beyond either end, as there)."""
+    half = kernel.size // 2
+    segment = force[max(0, lo - half) : hi + half]
+    if lo < half or hi + half > force.size:
+        segment = np.concatenate((np.zeros(max(0, half - lo)), segment, np.zeros(max(0, hi + half - force.size))))
+    return np.convolve(segment, kernel, mode="valid")
+
+
+def threshold_crossing(force: np.ndarray, reference: int, baseline: int, rate_hz: float) -> int:
+    """Step 2: from the reference back to where the force's rate last stayed at or below the
+    baseline's mean + ``ONSET_SD`` SD; the first sample of the run above it. The rate is taken
+    over the baseline and then in doubling stretches back from the reference, not the whole rise."""
+    kernel = rate_kernel(rate_hz)
+    if force.size < kernel.size:
+        rate = force_rate(force, rate_hz)
+        rate_at = lambda lo, hi: rate[lo:hi]  # noqa: E731
+    else:
+        rate_at = lambda lo, hi: _rate_between(force, lo, hi, kernel)  # noqa: E731
+    resting = rate_at(0, baseline)
+    mean = float(np.add.reduce(resting)) / resting.size  # np.mean and np.std cost four times as much
+    deviation = resting - mean
+    sd = (float(deviation @ deviation) / resting.size) ** 0.5
+    threshold = mean + ONSET_SD * max(sd, rate_noise_floor(rate_hz))
+    stop, length = reference + 1, 2 * kernel.size
+    while stop > 0:
+        start = max(0, stop - length)
+        below = _last(rate_at(start, stop) <= threshold)
+        if below >= 0:
+            return start + below + 1
+        stop, length = start, 2 * length
+    return 0
+
+
+_TINY = {"f": np.finfo(np.float32).tiny, "d": np.finfo(np.float64).tiny}  # by dtype.char
 
 
 def _hinge_sse(time_s, rise, onsets, powers):
-    """Least-squares error of c (t - t0)^q through ``rise`` for every (q, t0): shape (q, t0)."""
-    lag = time_s[None, :] - onsets[:, None]
-    after = lag > 0
-    log_lag = np.log(np.where(after, lag, 1.0))  # 0 where t <= t0: no underflowing powers
-    shaped = np.exp(powers[:, None, None] * log_lag[None, :, :]) * after
-    across = shaped @ rise
+    """Least-squares error of c (t - t0)^q through ``rise`` for every (q, t0): shape (q, t0).
+    Every power q must be positive, the onsets ascending. Samples before the first onset are 0
+    in every hinge, so they enter only the total."""
+    first = int(np.searchsorted(time_s, onsets[0], side="right"))
+    lag = time_s[first:] - onsets[:, None]
+    log_lag = np.log(lag, out=np.full_like(lag, -np.inf), where=lag > 0)  # exp(q (-inf)) = 0 at t <= t0
+    shaped = np.exp(powers[:, None, None] * log_lag)
+    across = shaped @ rise[first:]
     power = np.einsum("qkn,qkn->qk", shaped, shaped)
-    return float(rise @ rise) - across**2 / np.maximum(power, np.finfo(power.dtype).tiny)
+    return float(rise @ rise) - across**2 / np.maximum(power, _TINY[power.dtype.char])
+
+
+@functools.lru_cache(maxsize=256)
+def _shifts(size: int, every: int, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """For onsets at every ``every``-th of ``size`` samples: the sample j + 1 lags after onset i,
+    at [j, i] (``size``, a zero, past the end), and where each onset's sum of squared hinges ends."""
+    samples = np.arange(1, size)[:, None] + every * np.arange(count)[None, :]
+    return np.minimum(samples, size), size - 2 - every * np.arange(count)
+
+
+def _steady_hinge_sse(time_s, rise, every, count, powers):
+    """:func:`_hinge_sse` for ``count`` onsets at every ``every``-th sample of evenly spaced
+    times: each hinge is then one table of (j dt)^q shifted, so the powers are taken once per
+    lag (not per onset and sample) and each hinge's sum of squares is a running sum."""
+    size = time_s.size
+    step = (float(time_s[-1]) - float(time_s[0])) / (size - 1)
+    table = np.exp(powers[:, None] * np.log(np.arange(1, size, dtype=rise.dtype) * rise.dtype.type(step)))
+    samples, ends = _shifts(size, every, count)
+    across = table @ np.concatenate((rise, np.zeros(1, rise.dtype)))[samples]
+    power = np.cumsum(table * table, axis=1)[:, ends]
+    return float(rise @ rise) - across**2 / np.maximum(power, _TINY[power.dtype.char])
 
 
 def _thinned(start: int, stop: int, most: int) -> slice:
@@ -173,8 +226,9 @@ def _best(sse: np.ndarray) -> tuple[int, int]:
     return divmod(int(np.argmin(sse)), sse.shape[1])
 
 
-def refined_onset(time_s: np.ndarray, force: np.ndarray, crossing: int, peak_gf: float) -> float:
-    """Step 3: the hinge fit's onset near ``crossing`` (coarse grid, fine grid, parabola)."""
+def refined_onset(time_s: np.ndarray, force: np.ndarray, crossing: int, peak_gf: float, steady: bool = False) -> float:
+    """Step 3: the hinge fit's onset near ``crossing`` (coarse grid, fine grid, parabola);
+    ``steady``: the samples are evenly spaced (:func:`is_steady`), which makes the coarse grid cheaper."""
     dt = float(time_s[min(crossing + 1, time_s.size - 1)] - time_s[max(crossing - 1, 0)]) / 2.0
     start = max(0, crossing - int(round(ONSET_LOOKBACK_S / dt)))
     above = force[crossing:] >= ONSET_TOP_SHARE * peak_gf
@@ -182,9 +236,15 @@ def refined_onset(time_s: np.ndarray, force: np.ndarray, crossing: int, peak_gf:
     stop = min(force.size, max(crossing + reached + 1, crossing + int(round(ONSET_AFTER_S / dt))))
     coarse = _thinned(start, stop, COARSE_SAMPLES)
     origin = time_s[crossing]
-    times = (time_s[coarse] - origin).astype(np.float32)  # from the crossing: single precision suffices
-    onsets = times[: -1 : max(1, (times.size - 1) // COARSE_ONSETS)]
-    q_index, t_index = _best(_hinge_sse(times, force[coarse].astype(np.float32), onsets, COARSE_POWERS))
+    times, rise = time_s[coarse] - origin, force[coarse]  # times from the crossing
+    every = max(1, (times.size - 1) // COARSE_ONSETS)
+    onsets = times[:-1:every]
+    if steady and times.size > 2:  # a table of powers per lag: double precision costs nothing
+        sse = _steady_hinge_sse(times, rise, every, onsets.size, ONSET_POWERS)
+    else:  # single precision suffices to pick a cell, at half the cost
+        single = (times.astype(np.float32), rise.astype(np.float32), onsets.astype(np.float32))
+        sse = _hinge_sse(*single, COARSE_POWERS)
+    q_index, t_index = _best(sse)
     step = (float(onsets[1] - onsets[0]) if onsets.size > 1 else dt) * FINE_SHARE
     powers = np.maximum(ONSET_POWERS[q_index] + FINE_POWER_OFFSETS, 0.05)
     candidates = float(onsets[t_index]) + step * FINE_ONSET_OFFSETS
@@ -200,15 +260,22 @@ def refined_onset(time_s: np.ndarray, force: np.ndarray, crossing: int, peak_gf:
     return float(origin + onset)
 
 
-def onset_s(time_s: np.ndarray, force: np.ndarray, stop: int, baseline: int, rate_hz: float) -> float:
+def is_steady(time_s: np.ndarray) -> bool:
+    """Whether samples are evenly spaced (to a millionth of a step: times as a rig prints them)."""
+    steps = np.diff(time_s)
+    return steps.size > 0 and float(steps.max() - steps.min()) <= 1e-6 * float(steps.mean())
+
+
+def onset_s(
+    time_s: np.ndarray, force: np.ndarray, stop: int, baseline: int, rate_hz: float, steady: bool = False
+) -> float:
     """Steps 1-3 for one tared force whose peak is sought up to sample ``stop``: the onset time
-    (NaN if it never rises)."""
+    (NaN if it never rises); ``steady`` as :func:`refined_onset`."""
     reference, peak = reference_index(force, baseline, stop)
     if reference < 0:
         return float("nan")
-    rate = force_rate(force[: min(force.size, reference + rate_kernel(rate_hz).size)], rate_hz)
-    crossing = threshold_crossing(rate, reference, baseline, rate_hz)
-    return refined_onset(time_s, force, crossing, peak)
+    crossing = threshold_crossing(force, reference, baseline, rate_hz)
+    return refined_onset(time_s, force, crossing, peak, steady)
 
 
 @functools.lru_cache(maxsize=64)
@@ -258,10 +325,12 @@ def timing_events(forces: Forces) -> dict[str, float]:
     peak grip and load rates from first contact (load start) to lift-off, and when they occur."""
     rate_hz, time_s, baseline = forces.rate_hz, forces.time_s, forces.baseline
     liftoff = int(np.searchsorted(time_s, forces.liftoff_s))
+    steady = is_steady(time_s)
     touches = [
-        onset_s(time_s, digit, forces.plateau_stop, baseline, rate_hz) for digit in (forces.thumb_gf, forces.index_gf)
+        onset_s(time_s, digit, forces.plateau_stop, baseline, rate_hz, steady)
+        for digit in (forces.thumb_gf, forces.index_gf)
     ]
-    load_start = onset_s(time_s, forces.load_gf, liftoff, baseline, rate_hz)
+    load_start = onset_s(time_s, forces.load_gf, liftoff, baseline, rate_hz, steady)
     found = [touch for touch in touches if np.isfinite(touch)]
     first_touch = min(found) if found else float("nan")
     events = {

@@ -113,28 +113,57 @@ def running_median5(values: np.ndarray) -> np.ndarray:
 def despiked(values: np.ndarray, noise_gf) -> tuple[np.ndarray, np.ndarray | int]:
     """The samples with spikes and dropouts (more than ``SPIKE_SD`` noise SDs, at least
     ``SPIKE_MIN_GF``, from their running median) replaced by that median, and how many were;
-    rows of a 2-D array each with their own noise."""
-    median = running_median5(values)
+    rows of a 2-D array each with their own noise.
+
+    A sample that far from its running median is that far from three of its four neighbours,
+    so from one next to it: without such a step anywhere, there is no spike to look for."""
     limit = np.maximum(SPIKE_SD * np.asarray(noise_gf, dtype=float), SPIKE_MIN_GF)
-    spikes = np.abs(values - median) > (limit[..., None] if values.ndim > 1 else limit)
+    limit = limit[..., None] if values.ndim > 1 else limit
+    if not (np.abs(np.diff(values, axis=-1)) > limit).any():
+        return values, (np.zeros(values.shape[0], dtype=int) if values.ndim > 1 else 0)
+    median = running_median5(values)
+    spikes = np.abs(values - median) > limit
     counts = spikes.sum(axis=-1)
     cleaned = np.where(spikes, median, values) if counts.any() else values
     return cleaned, (counts if values.ndim > 1 else int(counts))
 
 
+DWELL_LOOKS = 16  # runs too short to count that are skipped one by one before a scan of the rest
+
+
 def _dwelling(in_band: np.ndarray, dwell: int, start: int) -> int:
-    """The first index from ``start`` that begins a run of ``dwell`` samples in the band (-1 if none)."""
-    counts = np.concatenate(([0], np.cumsum(in_band[start:])))
+    """The first index from ``start`` that begins a run of ``dwell`` samples in the band (-1 if none).
+
+    Run by run (argmax stops at the first True), so a trace that enters the band and stays costs
+    a few short looks instead of a pass over the whole log; a band the trace flickers in and out
+    of is scanned at once after ``DWELL_LOOKS`` runs."""
+    position = start
+    for _ in range(DWELL_LOOKS):
+        rest = in_band[position:]
+        first = int(np.argmax(rest)) if rest.size else 0
+        if not (rest.size and rest[first]):
+            return -1
+        run = rest[first : first + dwell]
+        if run.size < dwell:
+            return -1
+        if run.all():
+            return position + first
+        position += first + int(np.argmin(run))  # every start before this sample's is cut short by it
+    counts = np.concatenate(([0], np.cumsum(in_band[position:])))
     full = counts[dwell:] - counts[:-dwell] == dwell
     first = int(np.argmax(full)) if full.size else 0
-    return first + start if full.size and full[first] else -1
+    return first + position if full.size and full[first] else -1
+
+
+_DOWN_POWERS = tuple(-np.arange(degree + 1.0) for degree in range(6))
 
 
 def polynomial_fit(
     time_s: np.ndarray, values: np.ndarray, centre_s: float, degree: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Least-squares polynomial in x = t - centre: the coefficients, lowest first and padded to
-    at least four, and their covariance per unit noise variance (x scaled to [-1, 1] to solve)."""
+    """Least-squares polynomial in x = t - centre: the coefficients, lowest first (one column per
+    channel if ``values`` has columns), and their covariance per unit noise variance (x scaled
+    to [-1, 1] to solve)."""
     x = time_s - centre_s
     scale = max(abs(float(x[0])), abs(float(x[-1])), 1e-12)  # times increase: the ends are the extremes
     scaled = x / scale
@@ -143,12 +172,23 @@ def polynomial_fit(
     for k in range(1, degree + 1):
         np.multiply(powers[k - 1], scaled, out=powers[k])
     gram_inverse = np.linalg.inv(powers @ powers.T)
-    unscale = scale ** -np.arange(degree + 1.0)
-    size = max(4, degree + 1)
-    coefficients, covariance = np.zeros(size), np.zeros((size, size))
-    coefficients[: degree + 1] = (gram_inverse @ (powers @ values)) * unscale
-    covariance[: degree + 1, : degree + 1] = gram_inverse * unscale[:, None] * unscale[None, :]
-    return coefficients, covariance
+    unscale = scale ** _DOWN_POWERS[degree]
+    coefficients = (gram_inverse @ (powers @ values)) * (unscale if values.ndim == 1 else unscale[:, None])
+    return coefficients, gram_inverse * np.multiply.outer(unscale, unscale)
+
+
+def _fitter(time_s: np.ndarray, base: np.ndarray):
+    """fit(start, stop, degree): :func:`polynomial_fit` through the samples [start, stop)
+    centred on the last, each fit made once (step 6 asks for some twice)."""
+    done: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray]] = {}
+
+    def fit(start: int, stop: int, degree: int) -> tuple[np.ndarray, np.ndarray]:
+        key = (start, stop, degree)
+        if key not in done:
+            done[key] = polynomial_fit(time_s[start:stop], base[start:stop], float(time_s[stop - 1]), degree)
+        return done[key]
+
+    return fit
 
 
 def _crossing(coefficients: np.ndarray, level: float, near: float) -> tuple[float, float]:
@@ -172,13 +212,21 @@ def _crossing(coefficients: np.ndarray, level: float, near: float) -> tuple[floa
     return float("nan"), float("nan")
 
 
-@functools.lru_cache(maxsize=256)
+@functools.lru_cache(maxsize=4096)
 def _window_counts(longest: int) -> np.ndarray:
     """Up to 16 window lengths from MIN_FIT_SAMPLES to ``longest``, evenly spaced in log."""
     return np.unique(np.geomspace(MIN_FIT_SAMPLES, longest, 16).astype(int))
 
 
-def _fit_choice(time_s, base, stop, air, drop, noise, rate_hz) -> tuple[int, int]:
+_DERIVATIVE_SCALE = np.array([2.0, 6.0, 24.0]) * BIAS_SAFETY  # coefficients to |d2|, |d3|, |d4|
+_H_POWERS = np.array([[2.0], [3.0], [4.0]])
+# End-point errors per unit derivative (columns d2, d3, d4) of a line, a quadratic and a cubic,
+# and each fit's noise factor squared (k sigma / sqrt(n)): see _fit_choice.
+_SHAPE_ERROR = np.array([[1 / 12, 1 / 20, 1 / 60], [0.0, 1 / 120, 1 / 210], [0.0, 0.0, 1 / 1680]])
+_NOISE_ERROR = np.array([[4.0], [9.0], [16.0]])
+
+
+def _fit_choice(fit, base, stop, air, drop, noise, rate_hz) -> tuple[int, int]:
     """Step 6's window: the degree (1 to 3) and sample count whose predicted error is least.
 
     A quartic over up to ``MAX_FIT_S`` before the crossing (below ``PILOT_SHARE`` of the drop)
@@ -193,26 +241,21 @@ def _fit_choice(time_s, base, stop, air, drop, noise, rate_hz) -> tuple[int, int
     """
     start = max(0, stop - int(round(MAX_FIT_S * rate_hz)))
     start += int(np.argmax(base[start:stop] <= air + PILOT_SHARE * drop))
-    longest = max(MIN_FIT_SAMPLES, stop - start)
-    if stop - start >= 12:
-        coefficients, covariance = polynomial_fit(time_s[start:stop], base[start:stop], float(time_s[stop - 1]), 4)
-        squared = coefficients[2:5] ** 2 - (SIGNIFICANT_SD * noise) ** 2 * np.diag(covariance)[2:5]
-        d2, d3, d4 = np.sqrt(np.maximum(squared, 0.0)) * [2.0, 6.0, 24.0] * BIAS_SAFETY
-    else:
-        d2 = d3 = d4 = np.inf
-    counts = _window_counts(longest)
+    counts = _window_counts(max(MIN_FIT_SAMPLES, stop - start))
+    if stop - start < 12:  # too few samples to estimate the shape: the shortest line
+        return 1, int(counts[0])
+    coefficients, covariance = fit(start, stop, 4)
+    squared = coefficients[2:5] ** 2 - (SIGNIFICANT_SD * noise) ** 2 * covariance.diagonal()[2:5]
+    derivatives = np.sqrt(np.maximum(squared, 0.0)) * _DERIVATIVE_SCALE  # |d2|, |d3|, |d4|
     h = counts / rate_hz
-    predicted = [
-        4.0 * noise**2 / counts + (d2 * h**2 / 12.0 + d3 * h**3 / 20.0 + d4 * h**4 / 60.0) ** 2,
-        9.0 * noise**2 / counts + (d3 * h**3 / 120.0 + d4 * h**4 / 210.0) ** 2,
-        16.0 * noise**2 / counts + (d4 * h**4 / 1680.0) ** 2,
-    ]
-    best = min(p.min() for p in predicted)
-    degree = next(d for d, p in enumerate(predicted) if p.min() <= PARSIMONY * best)
+    shape_error = _SHAPE_ERROR @ (derivatives[:, None] * h**_H_POWERS)
+    predicted = _NOISE_ERROR * (noise**2 / counts) + shape_error**2  # rows: degrees 1, 2, 3
+    least = predicted.min(axis=1)
+    degree = int(np.argmax(least <= PARSIMONY * least.min()))
     return degree + 1, int(counts[np.argmin(predicted[degree])])
 
 
-def _crossing_fit(time_s, base, stop, count, degree, air, guess):
+def _crossing_fit(fit, time_s, stop, count, degree, air, guess):
     """A fit through the ``count`` samples before ``stop`` and its crossing of the in-air level:
     a lower degree, then a longer window, if this one never crosses it falling nearby (noise)."""
     centre = float(time_s[stop - 1])
@@ -220,22 +263,21 @@ def _crossing_fit(time_s, base, stop, count, degree, air, guess):
         start = max(0, stop - longer)
         reach = 2.0 * (centre - time_s[start]) + 1e-9
         for order in range(degree, 0, -1):
-            coefficients, covariance = polynomial_fit(time_s[start:stop], base[start:stop], centre, order)
-            root, slope = _crossing(coefficients[: order + 1], air, guess - centre)
+            coefficients, covariance = fit(start, stop, order)
+            root, slope = _crossing(coefficients, air, guess - centre)
             if np.isfinite(root) and slope < 0 and abs(root) < reach:
-                return centre + root, start, covariance[: order + 1, : order + 1], slope
+                return centre + root, start, covariance, slope
     raise TrialRejected("no_liftoff", "the base does not fall steadily into its in-air level")
 
 
-def _checked_count(time_s, base, stop, count, degree, noise) -> int:
+def _checked_count(fit, stop, count, degree, noise) -> int:
     """Shorten the window while a fit ``CHECK_DEGREES`` degrees higher (at most 5) through the
     same samples ends more than ``CHECK_SD`` times their difference's noise away from it: the
     chosen fit does not follow the fall's shape over so long a window."""
     while count > MIN_FIT_SAMPLES:
-        start, centre = max(0, stop - count), float(time_s[stop - 1])
         ends = []
         for order in (degree, min(degree + CHECK_DEGREES, 5)):
-            coefficients, covariance = polynomial_fit(time_s[start:stop], base[start:stop], centre, order)
+            coefficients, covariance = fit(max(0, stop - count), stop, order)
             ends.append((coefficients[0], covariance[0, 0]))
         spread = noise * np.sqrt(max(ends[1][1] - ends[0][1], 0.0))
         if abs(ends[1][0] - ends[0][0]) <= CHECK_SD * spread + 1e-12:
@@ -246,12 +288,12 @@ def _checked_count(time_s, base, stop, count, degree, noise) -> int:
 
 def _local_fit(time_s, base, entry, air, drop, noise, rate_hz) -> tuple[float, float, int, int]:
     """Step 6: the crossing time, its error, and the fit's samples [start, stop)."""
-    guess = float(time_s[entry])
-    degree, count = _fit_choice(time_s, base, max(entry, MIN_FIT_SAMPLES), air, drop, noise, rate_hz)
-    count = _checked_count(time_s, base, max(entry, MIN_FIT_SAMPLES), count, degree, noise)
+    guess, fit = float(time_s[entry]), _fitter(time_s, base)
+    degree, count = _fit_choice(fit, base, max(entry, MIN_FIT_SAMPLES), air, drop, noise, rate_hz)
+    count = _checked_count(fit, max(entry, MIN_FIT_SAMPLES), count, degree, noise)
     for _ in range(FIT_ROUNDS):
         stop = max(int(np.searchsorted(time_s, guess, side="left")), count)
-        guess, start, covariance, slope = _crossing_fit(time_s, base, stop, count, degree, air, guess)
+        guess, start, covariance, slope = _crossing_fit(fit, time_s, stop, count, degree, air, guess)
         if int(np.searchsorted(time_s, guess, side="left")) == stop:
             break
     basis = (guess - float(time_s[stop - 1])) ** np.arange(covariance.shape[0])
@@ -279,7 +321,7 @@ def _plateau(time_s, base, first_air, noise, dwell, plateau, after, hold_s) -> t
     spread = np.abs(held - air)
     rank = min(spread.size - 1, int(PLATEAU_SHARE * spread.size))
     band = max(BAND_SD * max(noise, noise_sd_gf(held)), BAND_SPREAD * float(np.partition(spread, rank)[rank]))
-    share = float(np.mean(spread <= band))
+    share = np.count_nonzero(spread <= band) / spread.size
     if share < PLATEAU_SHARE:
         raise TrialRejected(
             "no_liftoff",
@@ -330,17 +372,15 @@ def detect_liftoff(
     return Liftoff(time, error, start, stop, plateau_stop, rest, air, noise, spikes, span_s)
 
 
-def value_at(time_s: np.ndarray, values: np.ndarray, at_s: float, half_width_s: float) -> tuple:
+def value_at(time_s: np.ndarray, values, at_s: float, half_width_s: float) -> tuple:
     """A channel's value at ``at_s`` from a quadratic through the samples within ``half_width_s``
     of it (at least two on each side): the value, its rate (per s) and the value's error per
-    unit noise. ``values`` may hold several channels as rows: then value and rate are arrays."""
+    unit noise. ``values`` may hold several channels (rows, or a list of arrays): then value and
+    rate are arrays."""
     lo = int(np.searchsorted(time_s, at_s - half_width_s, side="left"))
     hi = int(np.searchsorted(time_s, at_s + half_width_s, side="right"))
     middle = int(np.searchsorted(time_s, at_s))
     lo, hi = max(0, min(lo, middle - 2)), min(time_s.size, max(hi, middle + 2))
-    x = time_s[lo:hi] - at_s
-    scale = max(abs(float(x[0])), abs(float(x[-1])), 1e-12)
-    powers = np.vstack([np.ones_like(x), x / scale, (x / scale) ** 2])
-    gram_inverse = np.linalg.inv(powers @ powers.T)
-    coefficients = gram_inverse @ (powers @ values[..., lo:hi].T)
-    return coefficients[0], coefficients[1] / scale, float(np.sqrt(max(gram_inverse[0, 0], 0.0)))
+    window = np.array([row[lo:hi] for row in values]) if isinstance(values, (list, tuple)) else values[..., lo:hi]
+    coefficients, covariance = polynomial_fit(time_s[lo:hi], window.T, at_s, 2)
+    return coefficients[0], coefficients[1], float(np.sqrt(max(covariance[0, 0], 0.0)))

@@ -86,11 +86,12 @@ def _parse(body: bytes, wanted: list[int], n_columns: int, dtype) -> pd.DataFram
     # Bytes that are not UTF-8 become U+FFFD, so such a cell is non-numeric (its row is dropped
     # and counted) instead of losing the whole log. Spaces around numbers need no option (the
     # parser's float conversion skips them); picking columns costs a fifth of the parse, so it
-    # is asked for only when the log has columns beyond the four.
+    # is asked for only when the log has columns beyond the four. low_memory=False parses the
+    # log in one piece (a tenth faster on logs of a few thousand rows; the dtype is given).
     # index_col=False: a row with more fields than the header (a trailing comma, as some
     # exporters write) keeps its first fields instead of turning the first column into an index;
     # pandas warns about the extra fields, which carry nothing the log format defines.
-    options = {"encoding_errors": "replace", "index_col": False}
+    options = {"encoding_errors": "replace", "index_col": False, "low_memory": False}
     if wanted != list(range(n_columns)):
         options["usecols"] = wanted
     with warnings.catch_warnings():
@@ -111,8 +112,8 @@ def _numeric_columns(body: bytes, columns: list[str], names: list[str]) -> np.nd
     except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError) as error:
         raise TrialRejected("unreadable", f"the log is not a readable CSV ({str(error).splitlines()[0]})") from None
     # usecols keeps the file's column order; put the columns in the order asked for.
-    order = np.argsort(np.argsort(wanted))
-    return frame.to_numpy(dtype=float)[:, order]
+    data = frame.to_numpy(dtype=float)
+    return data if wanted == sorted(wanted) else data[:, np.argsort(np.argsort(wanted))]
 
 
 def read_log(path: str | os.PathLike) -> TrialLog:
@@ -132,8 +133,10 @@ def read_log(path: str | os.PathLike) -> TrialLog:
     data = _numeric_columns(body, columns, names)
     if data.shape[0] == 0:
         raise TrialRejected("empty", "the log has a header but no samples")
-    good = np.isfinite(data).all(axis=1)
-    dropped = int(data.shape[0] - good.sum())
+    # One sum is finite only if every value is (a sum that overflows takes the long way, as
+    # does any NaN); a tenth of what the per-row check costs.
+    good = None if np.isfinite(np.add.reduce(data, axis=None)) else np.isfinite(data).all(axis=1)
+    dropped = 0 if good is None else int(data.shape[0] - good.sum())
     if dropped > MAX_BAD_ROW_FRACTION * data.shape[0]:
         raise TrialRejected(
             "bad_rows",
@@ -148,5 +151,8 @@ def read_log(path: str | os.PathLike) -> TrialLog:
         raise TrialRejected(
             "bad_time", f"time_s does not strictly increase (at {time_s[row + 1]:g} s after {time_s[row]:g} s)"
         )
-    scale = [factor for _, factor in sources]
-    return TrialLog(time_s, data[:, 1] * scale[0], data[:, 2] * scale[1], data[:, 3] * scale[2], dropped)
+    time_s, *forces = data.T.copy()  # each channel contiguous
+    for force, (_, factor) in zip(forces, sources):
+        if factor != 1.0:
+            force *= factor
+    return TrialLog(time_s, *forces, dropped)

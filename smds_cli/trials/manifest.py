@@ -46,18 +46,16 @@ def _in_range(text: str, highest: float) -> float:
     return value if 0 < value <= highest else float("nan")
 
 
-def _inside(root: str, relative: str) -> bool:
-    """Whether a log path stays in the trial set's folder, as written and where it resolves
-    (a symbolic link may point anywhere)."""
+def _inside(root: str, real_root: str, relative: str) -> bool:
+    """Whether a log path stays in the trial set's folder (``root``; ``real_root`` where it
+    resolves), as written and where it resolves (a symbolic link may point anywhere)."""
     if not relative or os.path.isabs(relative) or "\x00" in relative:  # a NUL names no file at all
         return False
     written = os.path.normpath(os.path.join(root, relative))
-    resolved = os.path.realpath(written)
-    real_root = os.path.realpath(root)
-    return written.startswith(root + os.sep) and resolved.startswith(real_root + os.sep)
+    return written.startswith(root + os.sep) and os.path.realpath(written).startswith(real_root + os.sep)
 
 
-def _row_problem(row: pd.Series, root: str, seen: dict[str, int], number: int) -> str:
+def _row_problem(row: dict, root: str, real_root: str, seen: dict[str, int], number: int) -> str:
     for column, highest in HIGHEST.items():
         if np.isnan(_in_range(row[column], highest)):
             return f"row {number}, column {column}: expected a number in (0, {highest:g}], but got {row[column]!r}"
@@ -67,7 +65,7 @@ def _row_problem(row: pd.Series, root: str, seen: dict[str, int], number: int) -
         return f"row {number}: duplicate trial_id {row['trial_id']!r} (first on row {seen[row['trial_id']]})"
     if not row["file"]:
         return f"row {number}, column file: empty (expected the log's path inside the trial set)"
-    if not _inside(root, row["file"]):
+    if not _inside(root, real_root, row["file"]):
         return f"row {number}, column file: {row['file']!r} leaves the trial set folder"
     return ""
 
@@ -90,15 +88,19 @@ def read_manifest(folder: str | os.PathLike) -> Manifest:
     for column in ("trial_id", "subject", "file", "weight_gf", "cof"):
         table[column] = table[column].fillna("").astype(str).str.strip()
     root = os.path.normpath(os.path.abspath(folder))
+    real_root = os.path.realpath(root)
     problems, seen = {}, {}
     extra = table.attrs.get("extra_fields", {})
-    for index, row in table.iterrows():
+    for index, row in zip(table.index, table.to_dict(orient="records")):
+        number = index + 2
         problem = (
-            f"row {index + 2} has {extra[index][1]}" if index in extra else _row_problem(row, root, seen, index + 2)
+            f"row {number} has {extra[index][1]}"
+            if index in extra
+            else _row_problem(row, root, real_root, seen, number)
         )
         if problem:
             problems[index] = problem
-        seen.setdefault(row["trial_id"], index + 2)
+        seen.setdefault(row["trial_id"], number)
     for column, highest in HIGHEST.items():
         table[column] = table[column].map(lambda text, highest=highest: _in_range(text, highest))
     return Manifest(path, table, problems)

@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 
 from smds_cli.errors import TrialRejected, TrialSetError, check_settings
-from smds_cli.trials.baseline import MIN_BASELINE_SAMPLES, baseline_mask, is_quiet, median, noise_sd_gf
+from smds_cli.trials.baseline import MIN_BASELINE_SAMPLES, baseline_samples, is_quiet, median, noise_sd_gf
 from smds_cli.trials.events import TIMING_COLUMNS, Forces, timing_events
 from smds_cli.trials.liftoff import Liftoff, despiked, detect_liftoff, value_at
 from smds_cli.trials.logs import TrialLog
@@ -131,15 +131,15 @@ def _weight_check(measured: float, error_gf: float, weight_gf: float, tolerance:
 def _saturation(log: TrialLog, read_until_s: float, limit_gf: float, warnings: list[str]) -> str:
     """Why the margin is unknown: a grip cell at or above its limit up to lift-off, or among the
     samples F_nm is read from (to ``read_until_s``), '' if none; within 3 % of it is warned of."""
-    up_to_liftoff = log.time_s <= read_until_s
+    read = int(np.searchsorted(log.time_s, read_until_s, side="right"))  # time increases: a prefix
     for name, channel in (("thumb", log.grip_thumb_gf), ("index", log.grip_index_gf)):
-        over = np.flatnonzero(up_to_liftoff & (channel >= limit_gf))
-        if over.size:
+        highest = float(channel[:read].max()) if read else -np.inf
+        if highest >= limit_gf:
+            over = int(np.argmax(channel[:read] >= limit_gf))
             return (
-                f"the {name} cell read {channel[over[0]]:.0f} gf at {log.time_s[over[0]]:.3f} s, at or above "
+                f"the {name} cell read {channel[over]:.0f} gf at {log.time_s[over]:.3f} s, at or above "
                 f"its limit of {limit_gf:g} gf by lift-off (among the samples F_nm is read from): the margin is unknown"
             )
-        highest = float(np.max(channel[up_to_liftoff], initial=-np.inf))
         if highest >= NEAR_LIMIT_SHARE * limit_gf:
             warnings.append(
                 f"near saturation: the {name} cell read {highest:.0f} gf before lift-off (limit {limit_gf:g})"
@@ -178,8 +178,8 @@ def _hold_grip(
     time_s, stop = forces.time_s, forces.plateau_stop
     end = float(time_s[stop - 1]) - (HOLD_END_GAP_S if stop < time_s.size else 0.0)
     start = max(forces.liftoff_s, end - hold_s)
-    window = (time_s >= start) & (time_s <= end)
-    if not window.any():
+    window = slice(int(np.searchsorted(time_s, start, side="left")), int(np.searchsorted(time_s, end, side="right")))
+    if window.start >= window.stop:
         return float("nan"), (float("nan"), float("nan"))
     if max(log.grip_thumb_gf[window].max(), log.grip_index_gf[window].max()) >= limit_gf:
         warnings.append("hold: a grip cell reached its limit during the hold, so the hold figures are unknown")
@@ -191,7 +191,7 @@ def _grip_at_liftoff(forces: Forces, liftoff: Liftoff, noise: dict, grip: GripCh
     """Each digit's grip at lift-off (a local quadratic, :func:`value_at`), the chosen F_nm, and
     F_nm's error: its fit's noise plus the timing error times its rate."""
     half_width = min(max(liftoff.fit_duration_s, 0.0), GRIP_HALF_WIDTH_S)
-    digits = np.vstack([forces.thumb_gf, forces.index_gf])
+    digits = [forces.thumb_gf, forces.index_gf]
     (thumb, index), rates, unit_error = value_at(forces.time_s, digits, liftoff.time_s, half_width)
     thumb_error, index_error = (
         float(np.hypot(unit_error * noise[name], rate * liftoff.time_error_s))
@@ -237,7 +237,7 @@ def measure_trial(
        error; a margin below zero beyond that error is ``implausible``.
     5. The events (contacts, load start, phases, peak rates), F_nm / W and the static hold.
     """
-    baseline = int(baseline_mask(log.time_s, options.baseline_s).sum())  # the first samples
+    baseline = baseline_samples(log.time_s, options.baseline_s)
     channels = np.vstack([log.grip_thumb_gf, log.grip_index_gf, log.base_gf])
     noise = _channel_noise(channels, baseline, options.baseline_s)
     warnings = [f"dropped rows: {log.dropped_rows} unreadable row(s) dropped"] if log.dropped_rows else []

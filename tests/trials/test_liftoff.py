@@ -8,7 +8,7 @@ from hypothesis import settings as hypothesis_settings
 from hypothesis import strategies as st
 
 from smds_cli.errors import TrialRejected
-from smds_cli.trials.liftoff import detect_liftoff, value_at
+from smds_cli.trials.liftoff import _dwelling, despiked, detect_liftoff, value_at
 
 from .shapes import LOAD_KINDS, Profile, Trace, random_trace, sample
 
@@ -134,3 +134,63 @@ def test_value_at_is_exact_on_quadratics(coefficients, at, half_width):
     value, rate, _ = value_at(time_s, values, at, half_width)
     assert value == pytest.approx(np.polyval(coefficients, at), abs=1e-6)
     assert rate == pytest.approx(2 * coefficients[0] * at + coefficients[1], abs=1e-4)
+
+
+@hypothesis_settings(max_examples=200)
+@given(
+    in_band=st.lists(st.booleans(), max_size=80),
+    runs=st.lists(st.integers(0, 79), max_size=3),
+    dwell=st.integers(1, 12),
+    start=st.integers(0, 80),
+)
+def test_dwelling_finds_the_first_run_long_enough(in_band, runs, dwell, start):
+    # Truth: the definition, every start tried in turn.
+    band = np.array(in_band, dtype=bool)
+    for at in runs:  # long runs too, not only coin flips
+        band[at : at + 2 * dwell] = True
+    starts = [i for i in range(start, band.size - dwell + 1) if band[i : i + dwell].all()]
+    assert _dwelling(band, dwell, start) == (starts[0] if starts else -1)
+
+
+def test_dwelling_in_a_band_that_flickers_falls_back_to_one_scan():
+    # Truth: the definition; 40 runs of two samples before the first of ten.
+    band = np.array([True, True, False] * 40 + [True] * 10 + [False] * 5)
+    assert _dwelling(band, 10, 0) == 120 and _dwelling(band, 11, 0) == -1
+
+
+@hypothesis_settings(max_examples=100)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    size=st.integers(1, 60),
+    spikes=st.lists(st.tuples(st.integers(0, 59), st.floats(-400.0, 400.0)), max_size=4),
+    noise=st.floats(0.0, 3.0),
+)
+def test_despiked_is_a_running_median_of_five_test(seed, size, spikes, noise):
+    # Truth: medians by sorting each window of five (edges repeated), then the replacement rule;
+    # whatever the shortcut for logs without a step, the result must be this one.
+    rng = np.random.default_rng(seed)
+    values = np.cumsum(rng.normal(0.0, 2.0, size))
+    for at, height in spikes:
+        values[at % size] += height
+    padded = np.concatenate(([values[0]] * 2, values, [values[-1]] * 2))
+    medians = np.array([np.sort(padded[i : i + 5])[2] for i in range(size)])
+    limit = max(8.0 * noise, 5.0)
+    flagged = np.abs(values - medians) > limit
+    cleaned, count = despiked(values, noise)
+    assert count == int(flagged.sum())
+    assert np.array_equal(cleaned, np.where(flagged, medians, values))
+    rows, counts = despiked(np.vstack([values, values[::-1]]), [noise, noise])
+    assert counts.tolist() == [count, count] and np.array_equal(rows[0], cleaned)
+
+
+def test_value_at_reads_a_list_of_channels_as_rows():
+    # Truth: the same call on a 2-D array and on each channel alone.
+    time_s = np.arange(0.0, 1.0, 0.001)
+    channels = [np.sin(7.0 * time_s), np.cos(3.0 * time_s) * 40.0]
+    as_list = value_at(time_s, channels, 0.4321, 0.02)
+    as_rows = value_at(time_s, np.vstack(channels), 0.4321, 0.02)
+    alone = [value_at(time_s, channel, 0.4321, 0.02) for channel in channels]
+    for k in range(2):
+        assert as_list[k] == pytest.approx(as_rows[k], rel=1e-12)
+        assert as_list[k] == pytest.approx([alone[0][k], alone[1][k]], rel=1e-9)
+    assert as_list[2] == pytest.approx(alone[0][2])
