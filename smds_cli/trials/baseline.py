@@ -25,11 +25,6 @@ def baseline_samples(time_s: np.ndarray, baseline_s: float) -> int:
     return int(np.searchsorted(time_s, time_s[0] + baseline_s, side="right"))
 
 
-def has_baseline(mask: np.ndarray) -> bool:
-    """Whether a baseline mask holds enough samples to estimate a level and its noise."""
-    return int(mask.sum()) >= MIN_BASELINE_SAMPLES
-
-
 def median(values: np.ndarray):
     """The median along the last axis (a partition, without np.median's overhead on short arrays)."""
     size = values.shape[-1]

@@ -146,38 +146,15 @@ def reference_index(force: np.ndarray, baseline: int, stop: int) -> tuple[int, f
     return (baseline + below if below >= 0 else -1), float(force[peak])
 
 
-def _rate_between(force: np.ndarray, lo: int, hi: int, kernel: np.ndarray) -> np.ndarray:
-    """:func:`force_rate` at samples lo to hi - 1 alone (zeros beyond either end, as there)."""
-    half = kernel.size // 2
-    segment = force[max(0, lo - half) : hi + half]
-    if lo < half or hi + half > force.size:
-        segment = np.concatenate((np.zeros(max(0, half - lo)), segment, np.zeros(max(0, hi + half - force.size))))
-    return np.convolve(segment, kernel, mode="valid")
-
-
-def threshold_crossing(force: np.ndarray, reference: int, baseline: int, rate_hz: float) -> int:
-    """Step 2: from the reference back to where the force's rate last stayed at or below the
-    baseline's mean + ``ONSET_SD`` SD; the first sample of the run above it. The rate is taken
-    over the baseline and then in doubling stretches back from the reference, not the whole rise."""
-    kernel = rate_kernel(rate_hz)
-    if force.size < kernel.size:
-        rate = force_rate(force, rate_hz)
-        rate_at = lambda lo, hi: rate[lo:hi]  # noqa: E731
-    else:
-        rate_at = lambda lo, hi: _rate_between(force, lo, hi, kernel)  # noqa: E731
-    resting = rate_at(0, baseline)
+def threshold_crossing(rate: np.ndarray, reference: int, baseline: int, rate_hz: float) -> int:
+    """Step 2: from the reference back to where the rate last stayed at or below the baseline's
+    mean + ``ONSET_SD`` SD; the first sample of the run above it."""
+    resting = rate[:baseline]
     mean = float(np.add.reduce(resting)) / resting.size  # np.mean and np.std cost four times as much
     deviation = resting - mean
     sd = (float(deviation @ deviation) / resting.size) ** 0.5
     threshold = mean + ONSET_SD * max(sd, rate_noise_floor(rate_hz))
-    stop, length = reference + 1, 2 * kernel.size
-    while stop > 0:
-        start = max(0, stop - length)
-        below = _last(rate_at(start, stop) <= threshold)
-        if below >= 0:
-            return start + below + 1
-        stop, length = start, 2 * length
-    return 0
+    return _last(rate[: reference + 1] <= threshold) + 1
 
 
 _TINY = {"f": np.finfo(np.float32).tiny, "d": np.finfo(np.float64).tiny}  # by dtype.char
@@ -232,7 +209,8 @@ def refined_onset(time_s: np.ndarray, force: np.ndarray, crossing: int, peak_gf:
     dt = float(time_s[min(crossing + 1, time_s.size - 1)] - time_s[max(crossing - 1, 0)]) / 2.0
     start = max(0, crossing - int(round(ONSET_LOOKBACK_S / dt)))
     above = force[crossing:] >= ONSET_TOP_SHARE * peak_gf
-    reached = int(np.argmax(above)) if above.any() else 0
+    reached = int(np.argmax(above)) if above.size else 0  # argmax stops at the first True
+    reached = reached if above.size and above[reached] else 0
     stop = min(force.size, max(crossing + reached + 1, crossing + int(round(ONSET_AFTER_S / dt))))
     coarse = _thinned(start, stop, COARSE_SAMPLES)
     origin = time_s[crossing]
@@ -274,7 +252,8 @@ def onset_s(
     reference, peak = reference_index(force, baseline, stop)
     if reference < 0:
         return float("nan")
-    crossing = threshold_crossing(force, reference, baseline, rate_hz)
+    rate = force_rate(force[: min(force.size, reference + rate_kernel(rate_hz).size)], rate_hz)
+    crossing = threshold_crossing(rate, reference, baseline, rate_hz)
     return refined_onset(time_s, force, crossing, peak, steady)
 
 

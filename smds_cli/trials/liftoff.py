@@ -53,7 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from smds_cli.errors import TrialRejected
-from smds_cli.trials.baseline import baseline_mask, has_baseline, median, noise_sd_gf
+from smds_cli.trials.baseline import MIN_BASELINE_SAMPLES, baseline_samples, median, noise_sd_gf
 
 SPIKE_SD = 8.0
 SPIKE_MIN_GF = 5.0
@@ -212,10 +212,16 @@ def _crossing(coefficients: np.ndarray, level: float, near: float) -> tuple[floa
     return float("nan"), float("nan")
 
 
+_WINDOW_STEPS = np.linspace(0.0, 1.0, 16)
+
+
 @functools.lru_cache(maxsize=4096)
 def _window_counts(longest: int) -> np.ndarray:
-    """Up to 16 window lengths from MIN_FIT_SAMPLES to ``longest``, evenly spaced in log."""
-    return np.unique(np.geomspace(MIN_FIT_SAMPLES, longest, 16).astype(int))
+    """Up to 16 window lengths from MIN_FIT_SAMPLES to ``longest``, evenly spaced in log (as
+    numpy.geomspace, which costs twice as much, except that an exact power such as 24 of
+    6 * 64^(1/3) is kept, not truncated to 23)."""
+    counts = (MIN_FIT_SAMPLES * (longest / MIN_FIT_SAMPLES) ** _WINDOW_STEPS + 1e-9).astype(int)
+    return counts[np.flatnonzero(np.diff(counts, prepend=-1))]  # counts never fall: drop repeats
 
 
 _DERIVATIVE_SCALE = np.array([2.0, 6.0, 24.0]) * BIAS_SAFETY  # coefficients to |d2|, |d3|, |d4|
@@ -343,13 +349,12 @@ def detect_liftoff(
     ``despiked_already``: step 2 was done by the caller (who then counts the spikes);
     ``noise_gf``: the baseline's noise, if the caller has it already."""
     duration = time_s[-1] - time_s[0]
-    baseline = baseline_mask(time_s, baseline_s)
-    if duration < baseline_s + hold_s or not has_baseline(baseline):
+    after = baseline_samples(time_s, baseline_s)  # the baseline: the first samples
+    if duration < baseline_s + hold_s or after < MIN_BASELINE_SAMPLES:
         raise TrialRejected(
             "no_baseline",
             f"the log lasts {duration:.3g} s: too short for a {baseline_s:g} s baseline and a {hold_s:g} s hold",
         )
-    after = int(baseline.sum())  # the baseline: the first samples
     rest = median(base_gf[:after])
     noise = noise_sd_gf(base_gf[:after]) if noise_gf is None else noise_gf
     base, spikes = (base_gf, 0) if despiked_already else despiked(base_gf, noise)

@@ -102,7 +102,7 @@ def _channel_noise(channels: np.ndarray, baseline: int, baseline_s: float) -> di
                     f"{name} is not at rest during the first {baseline_s:g} s "
                     "(the log must start with the object resting and the fingers off it)",
                 )
-    return dict(zip(("thumb", "index", "base"), (float(n) for n in noise)))
+    return dict(zip(("thumb", "index", "base"), noise.tolist()))
 
 
 def _level_error_gf(noise_gf: float, baseline: int, held: float) -> float:
@@ -148,11 +148,12 @@ def _saturation(log: TrialLog, read_until_s: float, limit_gf: float, warnings: l
 
 
 def _clean_channels(channels: np.ndarray, baseline: int, noise: dict, warnings: list[str]) -> np.ndarray:
-    """Thumb, index and base with the grips tared by their baseline medians, all three despiked
-    (:func:`~smds_cli.trials.liftoff.despiked`, one pass), each replacement warned of."""
-    tares = median(channels[:2, :baseline]) if baseline else np.zeros(2)  # none: detect_liftoff rejects
-    raw = channels - np.array([tares[0], tares[1], 0.0])[:, None]
-    clean, spikes = despiked(raw, [noise["thumb"], noise["index"], noise["base"]])
+    """Thumb, index and base with the grips tared by their baseline medians (in place: the
+    rows are the caller's copy), all three despiked (:func:`~smds_cli.trials.liftoff.despiked`,
+    one pass), each replacement warned of."""
+    if baseline:  # none: detect_liftoff rejects the trial
+        channels[:2] -= median(channels[:2, :baseline])[:, None]
+    clean, spikes = despiked(channels, [noise["thumb"], noise["index"], noise["base"]])
     for name, count in zip(("thumb cell", "index cell", "base"), spikes):
         if count:
             warnings.append(f"spikes: {count} sample(s) of the {name} replaced by their neighbours' median")

@@ -3,13 +3,22 @@
 import numpy as np
 import pytest
 
-from smds_cli.trials.baseline import NOISE_FLOOR_GF, baseline_mask, has_baseline, is_quiet, noise_sd_gf
+from smds_cli.trials.baseline import (
+    MIN_BASELINE_SAMPLES,
+    NOISE_FLOOR_GF,
+    baseline_mask,
+    baseline_samples,
+    is_quiet,
+    noise_sd_gf,
+)
 
 
 def test_baseline_is_the_first_seconds_and_needs_three_samples():
     time_s = np.arange(10) / 10.0
     assert baseline_mask(time_s, 0.25).tolist() == [True] * 3 + [False] * 7
-    assert has_baseline(baseline_mask(time_s, 0.25)) and not has_baseline(baseline_mask(time_s, 0.15))
+    assert baseline_samples(time_s, 0.25) == MIN_BASELINE_SAMPLES > baseline_samples(time_s, 0.15)
+    for baseline_s in (0.0, 0.1, 0.3, 0.30000001, 2.0):  # the count is the mask's, ties included
+        assert baseline_samples(time_s, baseline_s) == baseline_mask(time_s, baseline_s).sum()
 
 
 @pytest.mark.parametrize("sd_gf", [0.1, 0.5, 2.0])

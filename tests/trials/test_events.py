@@ -8,18 +8,14 @@ from hypothesis import settings as hypothesis_settings
 from hypothesis import strategies as st
 from scipy.signal import savgol_filter
 
-from smds_cli.trials.baseline import NOISE_FLOOR_GF
 from smds_cli.trials.events import (
     ONSET_POWERS,
     _hinge_sse,
-    _last,
     _steady_hinge_sse,
     force_rate,
     is_steady,
     peak_rate,
-    rate_kernel,
     sg_window,
-    threshold_crossing,
 )
 from smds_cli.trials.trial import AnalysisOptions, analyse_log
 
@@ -130,24 +126,3 @@ def test_the_steady_coarse_grid_equals_the_hinge_fit_it_replaces(seed, size, eve
     general = _hinge_sse(time_s, rise, onsets, ONSET_POWERS)
     assert np.allclose(steady, general, rtol=1e-9, atol=1e-9 * float(rise @ rise))
     assert is_steady(time_s) and not is_steady(np.array([0.0, 0.001, 0.0021, 0.003]))
-
-
-@hypothesis_settings(max_examples=60)
-@given(
-    seed=st.integers(0, 2**32 - 1),
-    size=st.integers(3, 900),
-    rate_hz=st.sampled_from([100.0, 500.0, 1000.0]),
-    share=st.floats(0.0, 1.0),
-)
-def test_threshold_crossing_is_the_published_rule_on_the_whole_rate(seed, size, rate_hz, share):
-    # Truth: the rule on the rate of everything up to the reference at once (one convolution,
-    # force_rate), as it was computed before the crossing was sought stretch by stretch.
-    rng = np.random.default_rng(seed)
-    force = np.cumsum(rng.normal(0.0, 1.0, size)) + np.where(np.arange(size) > size // 3, 4.0, 0.0)
-    baseline = max(1, size // 4)
-    reference = baseline + int(share * (size - 1 - baseline))
-    rate = force_rate(force[: min(size, reference + rate_kernel(rate_hz).size)], rate_hz)
-    resting = rate[:baseline]
-    sd = max(float(resting.std()), float(np.linalg.norm(rate_kernel(rate_hz))) * NOISE_FLOOR_GF)
-    expected = _last(rate[: reference + 1] <= float(resting.mean()) + 4.0 * sd) + 1
-    assert threshold_crossing(force, reference, baseline, rate_hz) == expected
