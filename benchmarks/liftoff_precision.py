@@ -21,7 +21,16 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from smds_cli.trials.trial import analyse_log  # noqa: E402
-from tests.trials.shapes import Trace, event_trace, onsets, parallel_trace, random_trace, sample, truths  # noqa: E402
+from tests.trials.shapes import (  # noqa: E402
+    Trace,
+    event_trace,
+    onsets,
+    parallel_trace,
+    preloaded_trace,
+    random_trace,
+    sample,
+    truths,
+)
 
 MARGIN_ROWS = [  # rate, noise, cof, parallel
     (500, 0.0, 0.28, False),
@@ -73,6 +82,21 @@ def event_errors(noise_gf: float, count: int):
     return rows
 
 
+def preload_errors(noise_gf: float, count: int) -> dict[str, float]:
+    """Touch errors (ms, worst over both digits) of grips with a preload that levels off before
+    the loading phase (80 or 150 ms to a 30 gf preload, then 0-40 ms flat), per family."""
+    rows = {}
+    for kind in ("linear", "power", "minjerk"):
+        errors = []
+        for seed in range(count):
+            trace = preloaded_trace(kind, (0.08, 0.15)[seed % 2], 0.04 * seed / max(count - 1, 1))
+            result = analyse_log(sample(trace, 1000, trace.liftoff_s + 0.6, noise_gf, seed=seed), 300.0, 0.55)
+            touches = np.array([result["touch_thumb_s"], result["touch_index_s"]])
+            errors.append(1000.0 * np.max(np.abs(touches - [trace.thumb.onset_s, trace.index.onset_s])))
+        rows[kind] = max(errors)
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--traces", type=int, default=300)
@@ -92,6 +116,12 @@ def main() -> None:
         worst = event_errors(noise_gf, 10)
         print(
             f"onsets at 1 kHz, {noise_gf:g} gf noise, worst of 10 (ms): "
+            + ", ".join(f"{k} {v:.1f}" for k, v in worst.items())
+        )
+    for noise_gf in (0.0, 0.5):
+        worst = preload_errors(noise_gf, 10)
+        print(
+            f"touches after a preload, 1 kHz, {noise_gf:g} gf noise, worst of 10 (ms): "
             + ", ".join(f"{k} {v:.1f}" for k, v in worst.items())
         )
 

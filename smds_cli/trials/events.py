@@ -11,6 +11,12 @@ contact, the load-phase start):
 1. Reference: the last sample before the force's peak below ``REFERENCE_SHARE`` (25 %) of it.
 2. Threshold crossing: step back from there while the rate stays above the baseline's mean
    rate + ``ONSET_SD`` (4) SD (the published rule; the SD is at least what the noise floor gives).
+   Beyond the published rule: a force still more than ``ONSET_REST_SD`` (10) noise SDs above
+   rest at that crossing began to rise before it (a preload that levelled off, so its rate
+   dipped under the threshold before the loading phase): step back to the end of the run above
+   the threshold before it, if the force is above rest there too, and apply the rule again
+   from there (at most ``MAX_RISES`` times). The published rule alone puts such a touch at the
+   loading phase's start, up to 150 ms late.
 3. Refinement: the rule of step 2 sits up to half a smoothing window from the true onset (early
    where the force starts with a kink, late where it starts smoothly), so a hinge
    f = c (t - t0)^q (f tared: 0 before t0) is fitted by least squares to the force from
@@ -35,12 +41,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import savgol_coeffs
 
-from smds_cli.trials.baseline import NOISE_FLOOR_GF
+from smds_cli.trials.baseline import NOISE_FLOOR_GF, noise_sd_gf
 
 SG_WINDOW_S = 0.062
 SG_ORDER = 3
 PEAK_RATE_ORDER = 2  # inside the segment the slope of a line: no overshoot at a kink
 ONSET_SD = 4.0
+ONSET_REST_SD = 10.0
+MAX_RISES = 8
 REFERENCE_SHARE = 0.25
 ONSET_LOOKBACK_S = 0.15
 ONSET_TOP_SHARE = 0.02
@@ -146,15 +154,29 @@ def reference_index(force: np.ndarray, baseline: int, stop: int) -> tuple[int, f
     return (baseline + below if below >= 0 else -1), float(force[peak])
 
 
-def threshold_crossing(rate: np.ndarray, reference: int, baseline: int, rate_hz: float) -> int:
+def threshold_crossing(
+    rate: np.ndarray, reference: int, baseline: int, rate_hz: float, force: np.ndarray | None = None
+) -> int:
     """Step 2: from the reference back to where the rate last stayed at or below the baseline's
-    mean + ``ONSET_SD`` SD; the first sample of the run above it."""
+    mean + ``ONSET_SD`` SD; the first sample of the run above it. With the tared ``force``, from
+    a crossing where it is above rest back through the rises before (step 2's second part)."""
     resting = rate[:baseline]
     mean = float(np.add.reduce(resting)) / resting.size  # np.mean and np.std cost four times as much
     deviation = resting - mean
     sd = (float(deviation @ deviation) / resting.size) ** 0.5
     threshold = mean + ONSET_SD * max(sd, rate_noise_floor(rate_hz))
-    return _last(rate[: reference + 1] <= threshold) + 1
+    crossing = _last(rate[: reference + 1] <= threshold) + 1
+    if force is None:
+        return crossing
+    rest_gf = ONSET_REST_SD * noise_sd_gf(force[:baseline])
+    for _ in range(MAX_RISES):
+        if crossing <= baseline or force[crossing] <= rest_gf:
+            break
+        earlier = _last(rate[:crossing] > threshold)  # where the rise before this one ended
+        if earlier < baseline or force[earlier] <= rest_gf:
+            break
+        crossing = _last(rate[: earlier + 1] <= threshold) + 1
+    return crossing
 
 
 _TINY = {"f": np.finfo(np.float32).tiny, "d": np.finfo(np.float64).tiny}  # by dtype.char
@@ -253,7 +275,7 @@ def onset_s(
     if reference < 0:
         return float("nan")
     rate = force_rate(force[: min(force.size, reference + rate_kernel(rate_hz).size)], rate_hz)
-    crossing = threshold_crossing(rate, reference, baseline, rate_hz)
+    crossing = threshold_crossing(rate, reference, baseline, rate_hz, force)
     return refined_onset(time_s, force, crossing, peak, steady)
 
 

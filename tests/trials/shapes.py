@@ -62,12 +62,40 @@ class Profile:
 
 
 @dataclass(frozen=True)
+class Preloaded:
+    """A digit's force with a preload: from ``onset_s`` it rises with a finite rate to
+    ``level_gf`` over ``rise_s`` (a quarter sine), levels off, and adds ``main`` (the loading
+    phase's rise, which starts after it), so its rate dips to 0 between the two."""
+
+    onset_s: float
+    rise_s: float
+    level_gf: float
+    main: Profile
+
+    def force(self, time_s: np.ndarray) -> np.ndarray:
+        u = np.clip((np.asarray(time_s, dtype=float) - self.onset_s) / self.rise_s, 0.0, 1.0)
+        return self.level_gf * np.sin(0.5 * np.pi * u) + self.main.force(time_s)
+
+
+def preloaded_trace(kind: str, rise_s: float, gap_s: float, level_gf: float = 30.0) -> Trace:
+    """Digits touching at 0.4 s (thumb) and 12 ms later (index) with a preload of ``level_gf``
+    taking ``rise_s``; ``gap_s`` later the loading phase starts, grips and load together."""
+    main_s = 0.4 + rise_s + gap_s
+    duration_s, amplitude_gf = (1.0, 520.0) if kind == "minjerk" else (0.8, 600.0)
+    exponent = 1.5 if kind == "power" else 1.0
+    thumb = Preloaded(0.4, rise_s, level_gf, Profile(kind, main_s, duration_s, amplitude_gf, exponent))
+    index = Preloaded(0.412, rise_s, level_gf, Profile(kind, main_s + 0.005, duration_s, amplitude_gf, exponent))
+    load = Profile(kind, main_s, 0.9 if kind == "minjerk" else 0.6, 420.0, exponent)
+    return Trace(load, thumb, index, 300.0)
+
+
+@dataclass(frozen=True)
 class Trace:
     """An analytic trial: the load and each digit's grip profile, with what the test knows."""
 
     load: Profile
-    thumb: Profile
-    index: Profile
+    thumb: Profile | Preloaded
+    index: Profile | Preloaded
     weight_gf: float
     putdown_s: float | None = None  # the object is set down again from here (0.2 s back onto the base)
     offsets_gf: tuple[float, float, float] = (0.0, 0.0, 0.0)

@@ -19,7 +19,7 @@ from smds_cli.trials.events import (
 )
 from smds_cli.trials.trial import AnalysisOptions, analyse_log
 
-from .shapes import event_trace, onsets, sample, truths
+from .shapes import event_trace, onsets, preloaded_trace, sample, truths
 
 
 @pytest.mark.parametrize(
@@ -43,6 +43,20 @@ def test_onsets_with_half_a_gf_of_noise(kind, exponent):
         trace = event_trace(kind, exponent, lag_s)
         result = analyse_log(sample(trace, 1000, trace.liftoff_s + 0.6, 0.5, seed=seed), 300.0, 0.55)
         assert np.max(np.abs(onsets(result) - truths(trace))) < 0.010
+
+
+@pytest.mark.parametrize("kind", ["linear", "power", "minjerk"])
+@pytest.mark.parametrize(("rise_s", "gap_s"), [(0.08, 0.0), (0.08, 0.04), (0.15, 0.0), (0.15, 0.04)])
+def test_a_touch_with_a_preload_that_levels_off_is_found_at_the_contact(kind, rise_s, gap_s):
+    """The grip rises at contact to a preload, levels off (its rate dips under the threshold)
+    and rises again with the load: the touch is the contact, not the loading phase's start
+    (the published rule alone put it 20-90 ms late here). Truth: the contact times written
+    into the formulas (0.4 s, 0.412 s)."""
+    trace = preloaded_trace(kind, rise_s, gap_s)
+    for noise_gf, seed in ((0.0, 0), (0.5, 1), (0.5, 2)):
+        result = analyse_log(sample(trace, 1000, trace.liftoff_s + 0.6, noise_gf, seed=seed), 300.0, 0.55)
+        touches = np.array([result["touch_thumb_s"], result["touch_index_s"]])
+        assert np.max(np.abs(touches - [0.4, 0.412])) < 0.010
 
 
 def test_smooth_onsets_in_noise_are_only_known_to_tens_of_ms():
