@@ -182,6 +182,11 @@ def threshold_crossing(
 _TINY = {"f": np.finfo(np.float32).tiny, "d": np.finfo(np.float64).tiny}  # by dtype.char
 
 
+def _tiny(dtype: np.dtype) -> float:
+    """The smallest normal number of a float dtype (np.finfo is a tenth as fast for the usual two)."""
+    return _TINY.get(dtype.char) or float(np.finfo(dtype).tiny)
+
+
 def _hinge_sse(time_s, rise, onsets, powers):
     """Least-squares error of c (t - t0)^q through ``rise`` for every (q, t0): shape (q, t0).
     Every power q must be positive, the onsets ascending. Samples before the first onset are 0
@@ -192,28 +197,31 @@ def _hinge_sse(time_s, rise, onsets, powers):
     shaped = np.exp(powers[:, None, None] * log_lag)
     across = shaped @ rise[first:]
     power = np.einsum("qkn,qkn->qk", shaped, shaped)
-    return float(rise @ rise) - across**2 / np.maximum(power, _TINY[power.dtype.char])
+    return float(rise @ rise) - across**2 / np.maximum(power, _tiny(power.dtype))
 
 
 @functools.lru_cache(maxsize=256)
-def _shifts(size: int, every: int, count: int) -> tuple[np.ndarray, np.ndarray]:
-    """For onsets at every ``every``-th of ``size`` samples: the sample j + 1 lags after onset i,
-    at [j, i] (``size``, a zero, past the end), and where each onset's sum of squared hinges ends."""
-    samples = np.arange(1, size)[:, None] + every * np.arange(count)[None, :]
-    return np.minimum(samples, size), size - 2 - every * np.arange(count)
+def _steady_grid(size: int, every: int, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For ``count`` onsets at every ``every``-th of ``size`` evenly spaced samples: the hinges
+    j^q of the lags j = 1 .. size - 1 (rows: ONSET_POWERS), which sample lags onset i by j (at
+    [j - 1, i]; ``size``, a zero, past the end), and each onset's sum of squared hinges."""
+    table = np.exp(ONSET_POWERS[:, None] * np.log(np.arange(1.0, size)))
+    samples = np.minimum(np.arange(1, size)[:, None] + every * np.arange(count)[None, :], size)
+    power = np.cumsum(table * table, axis=1)[:, size - 2 - every * np.arange(count)]
+    for kept in (table, samples, power):
+        kept.flags.writeable = False  # shared by every call of this size
+    return table, samples, power
 
 
-def _steady_hinge_sse(time_s, rise, every, count, powers):
-    """:func:`_hinge_sse` for ``count`` onsets at every ``every``-th sample of evenly spaced
-    times: each hinge is then one table of (j dt)^q shifted, so the powers are taken once per
-    lag (not per onset and sample) and each hinge's sum of squares is a running sum."""
-    size = time_s.size
-    step = (float(time_s[-1]) - float(time_s[0])) / (size - 1)
-    table = np.exp(powers[:, None] * np.log(np.arange(1, size, dtype=rise.dtype) * rise.dtype.type(step)))
-    samples, ends = _shifts(size, every, count)
-    across = table @ np.concatenate((rise, np.zeros(1, rise.dtype)))[samples]
-    power = np.cumsum(table * table, axis=1)[:, ends]
-    return float(rise @ rise) - across**2 / np.maximum(power, _TINY[power.dtype.char])
+def _steady_hinge_sse(rise: np.ndarray, every: int, count: int) -> np.ndarray:
+    """:func:`_hinge_sse` with ONSET_POWERS for ``count`` onsets at every ``every``-th of evenly
+    spaced samples. Each hinge is then one table of j^q shifted (j the lag in samples: the
+    spacing scales all hinges of a power alike, which least squares undoes), so the table and
+    each hinge's sum of squares depend only on the grid and are kept."""
+    rise = np.asarray(rise, dtype=float)
+    table, samples, power = _steady_grid(rise.size, every, count)
+    across = table @ np.concatenate((rise, [0.0]))[samples]
+    return float(rise @ rise) - across**2 / np.maximum(power, _tiny(power.dtype))
 
 
 def _thinned(start: int, stop: int, most: int) -> slice:
@@ -240,7 +248,7 @@ def refined_onset(time_s: np.ndarray, force: np.ndarray, crossing: int, peak_gf:
     every = max(1, (times.size - 1) // COARSE_ONSETS)
     onsets = times[:-1:every]
     if steady and times.size > 2:  # a table of powers per lag: double precision costs nothing
-        sse = _steady_hinge_sse(times, rise, every, onsets.size, ONSET_POWERS)
+        sse = _steady_hinge_sse(rise, every, onsets.size)
     else:  # single precision suffices to pick a cell, at half the cost
         single = (times.astype(np.float32), rise.astype(np.float32), onsets.astype(np.float32))
         sse = _hinge_sse(*single, COARSE_POWERS)

@@ -116,7 +116,8 @@ def despiked(values: np.ndarray, noise_gf) -> tuple[np.ndarray, np.ndarray | int
     rows of a 2-D array each with their own noise.
 
     A sample that far from its running median is that far from three of its four neighbours,
-    so from one next to it: without such a step anywhere, there is no spike to look for."""
+    so from one next to it: without such a step anywhere, there is no spike to look for. The
+    window repeats the first and last values, so those two samples are never spikes."""
     limit = np.maximum(SPIKE_SD * np.asarray(noise_gf, dtype=float), SPIKE_MIN_GF)
     limit = limit[..., None] if values.ndim > 1 else limit
     if not (np.abs(np.diff(values, axis=-1)) > limit).any():
@@ -161,9 +162,9 @@ _DOWN_POWERS = tuple(-np.arange(degree + 1.0) for degree in range(6))
 def polynomial_fit(
     time_s: np.ndarray, values: np.ndarray, centre_s: float, degree: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Least-squares polynomial in x = t - centre: the coefficients, lowest first (one column per
-    channel if ``values`` has columns), and their covariance per unit noise variance (x scaled
-    to [-1, 1] to solve)."""
+    """Least-squares polynomial (degree 5 at most) in x = t - centre: the coefficients, lowest
+    first (one column per channel if ``values`` has columns), and their covariance per unit
+    noise variance (x scaled to [-1, 1] to solve)."""
     x = time_s - centre_s
     scale = max(abs(float(x[0])), abs(float(x[-1])), 1e-12)  # times increase: the ends are the extremes
     scaled = x / scale

@@ -135,7 +135,9 @@ def read_log(path: str | os.PathLike) -> TrialLog:
         raise TrialRejected("empty", "the log has a header but no samples")
     # One sum is finite only if every value is (a sum that overflows takes the long way, as
     # does any NaN); a tenth of what the per-row check costs.
-    good = None if np.isfinite(np.add.reduce(data, axis=None)) else np.isfinite(data).all(axis=1)
+    with np.errstate(over="ignore", invalid="ignore"):  # inf - inf or an overflow: the long way
+        total = np.add.reduce(data, axis=None)
+    good = None if np.isfinite(total) else np.isfinite(data).all(axis=1)
     dropped = 0 if good is None else int(data.shape[0] - good.sum())
     if dropped > MAX_BAD_ROW_FRACTION * data.shape[0]:
         raise TrialRejected(

@@ -89,6 +89,15 @@ class TrialMeasures:
     hold_window_s: tuple[float, float] = (float("nan"), float("nan"))
 
 
+def _in_double(log: TrialLog) -> TrialLog:
+    """The log in float64 (another reader may return float32 or integers, which the in-place
+    taring and the fits would otherwise carry through)."""
+    arrays = (log.time_s, log.grip_thumb_gf, log.grip_index_gf, log.base_gf)
+    if all(a.dtype == np.float64 for a in arrays):
+        return log
+    return TrialLog(*(np.asarray(a, dtype=float) for a in arrays), log.dropped_rows)
+
+
 def _channel_noise(channels: np.ndarray, baseline: int, baseline_s: float) -> dict[str, float]:
     """Each channel's noise over the baseline (its first ``baseline`` samples), which must be
     quiet on every channel (thumb, index, base: the rows of ``channels``)."""
@@ -238,6 +247,7 @@ def measure_trial(
        error; a margin below zero beyond that error is ``implausible``.
     5. The events (contacts, load start, phases, peak rates), F_nm / W and the static hold.
     """
+    log = _in_double(log)
     baseline = baseline_samples(log.time_s, options.baseline_s)
     channels = np.vstack([log.grip_thumb_gf, log.grip_index_gf, log.base_gf])
     noise = _channel_noise(channels, baseline, options.baseline_s)

@@ -17,6 +17,7 @@ from smds_cli.trials.events import (
     peak_rate,
     sg_window,
 )
+from smds_cli.trials.logs import TrialLog
 from smds_cli.trials.trial import AnalysisOptions, analyse_log
 
 from .shapes import event_trace, onsets, preloaded_trace, sample, truths
@@ -128,15 +129,42 @@ def test_peak_rate_equals_scipys_savgol_filter_with_fitted_edges(rate_hz, sample
     assert np.isnan(peak_rate(force, time_s, rate_hz, float("nan"), 1e9)).all()
 
 
-@hypothesis_settings(max_examples=60)
-@given(seed=st.integers(0, 2**32 - 1), size=st.integers(3, 90), every=st.integers(1, 4), dt=st.floats(1e-4, 0.01))
-def test_the_steady_coarse_grid_equals_the_hinge_fit_it_replaces(seed, size, every, dt):
-    # Truth: the general hinge fit (every hinge evaluated at every sample), in double precision.
+def least_squares_sse(time_s, rise, onset_s, power):
+    """The residual of rise ~ c (t - t0)^q by numpy's lstsq (no formula of the code under test)."""
+    hinge = np.where(time_s > onset_s, np.abs(time_s - onset_s), 0.0) ** power
+    residual = rise - hinge * np.linalg.lstsq(hinge[:, None], rise, rcond=None)[0][0]
+    return float(residual @ residual)
+
+
+@hypothesis_settings(max_examples=40)
+@given(seed=st.integers(0, 2**32 - 1), size=st.integers(3, 60), every=st.integers(1, 4), dt=st.floats(1e-4, 0.01))
+def test_the_steady_coarse_grid_is_the_least_squares_hinge_fit(seed, size, every, dt):
+    # Truth: one least-squares fit per (power, onset), by numpy.linalg.lstsq.
     rng = np.random.default_rng(seed)
     time_s = -0.1 + dt * np.arange(size)
     rise = np.abs(rng.normal(0.0, 5.0, size)) + np.maximum(time_s, 0.0) * 300.0
     onsets = time_s[:-1:every]
-    steady = _steady_hinge_sse(time_s, rise, every, onsets.size, ONSET_POWERS)
-    general = _hinge_sse(time_s, rise, onsets, ONSET_POWERS)
-    assert np.allclose(steady, general, rtol=1e-9, atol=1e-9 * float(rise @ rise))
+    expected = [[least_squares_sse(time_s, rise, t0, q) for t0 in onsets] for q in ONSET_POWERS]
+    scale = float(rise @ rise)
+    assert np.allclose(_steady_hinge_sse(rise, every, onsets.size), expected, rtol=1e-9, atol=1e-12 * scale)
+    assert np.allclose(_hinge_sse(time_s, rise, onsets, ONSET_POWERS), expected, rtol=1e-9, atol=1e-12 * scale)
     assert is_steady(time_s) and not is_steady(np.array([0.0, 0.001, 0.0021, 0.003]))
+
+
+def test_onsets_on_unevenly_spaced_samples():
+    """Sample times jittered by up to a third of a step take the general (single precision)
+    coarse grid: the onsets are as good as on a steady clock. Truth: the formulas' onsets."""
+    trace = event_trace("linear", 1.0, 0.1)
+    log = sample(trace, 1000, trace.liftoff_s + 0.6, 0.5, seed=3)
+    jitter = np.random.default_rng(3).uniform(-0.33e-3, 0.33e-3, log.time_s.size)
+    time_s = log.time_s + jitter  # still increasing: steps of 1 +- 0.66 ms
+    forces = [
+        trace.thumb.force(time_s),
+        trace.index.force(time_s),
+        trace.weight_gf - np.minimum(trace.load.force(time_s), 300.0),
+    ]
+    noise = np.random.default_rng(4).normal(0.0, 0.5, (3, time_s.size))
+    uneven = TrialLog(time_s, *(forces + noise), 0)
+    assert not is_steady(uneven.time_s)
+    result = analyse_log(uneven, 300.0, 0.55)
+    assert np.max(np.abs(onsets(result) - truths(trace))) < 0.010

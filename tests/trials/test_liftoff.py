@@ -8,7 +8,7 @@ from hypothesis import settings as hypothesis_settings
 from hypothesis import strategies as st
 
 from smds_cli.errors import TrialRejected
-from smds_cli.trials.liftoff import _dwelling, despiked, detect_liftoff, value_at
+from smds_cli.trials.liftoff import _dwelling, _window_counts, despiked, detect_liftoff, value_at
 
 from .shapes import LOAD_KINDS, Profile, Trace, random_trace, sample
 
@@ -136,20 +136,35 @@ def test_value_at_is_exact_on_quadratics(coefficients, at, half_width):
     assert rate == pytest.approx(2 * coefficients[0] * at + coefficients[1], abs=1e-4)
 
 
+def first_full_run(band: np.ndarray, dwell: int, start: int) -> int:
+    """The definition: the first start from ``start`` whose next ``dwell`` samples are all in."""
+    return next((i for i in range(start, band.size - dwell + 1) if band[i : i + dwell].all()), -1)
+
+
+def test_dwelling_is_the_definition_on_every_short_band():
+    # Truth: first_full_run, on every band of up to 9 samples, every dwell and start.
+    for size in range(10):
+        for bits in range(2**size):
+            band = np.array([(bits >> k) & 1 for k in range(size)], dtype=bool)
+            for dwell in range(1, size + 2):
+                for start in range(size + 2):
+                    assert _dwelling(band, dwell, start) == first_full_run(band, dwell, start)
+
+
 @hypothesis_settings(max_examples=200)
 @given(
-    in_band=st.lists(st.booleans(), max_size=80),
+    in_band=st.lists(st.booleans(), min_size=1, max_size=80),
     runs=st.lists(st.integers(0, 79), max_size=3),
     dwell=st.integers(1, 12),
-    start=st.integers(0, 80),
+    where=st.floats(0.0, 1.0),
 )
-def test_dwelling_finds_the_first_run_long_enough(in_band, runs, dwell, start):
-    # Truth: the definition, every start tried in turn.
+def test_dwelling_finds_the_first_run_long_enough(in_band, runs, dwell, where):
+    # Truth: the definition, every start tried in turn; long runs too, not only coin flips.
     band = np.array(in_band, dtype=bool)
-    for at in runs:  # long runs too, not only coin flips
+    for at in runs:
         band[at : at + 2 * dwell] = True
-    starts = [i for i in range(start, band.size - dwell + 1) if band[i : i + dwell].all()]
-    assert _dwelling(band, dwell, start) == (starts[0] if starts else -1)
+    start = int(where * band.size)
+    assert _dwelling(band, dwell, start) == first_full_run(band, dwell, start)
 
 
 def test_dwelling_in_a_band_that_flickers_falls_back_to_one_scan():
@@ -181,6 +196,41 @@ def test_despiked_is_a_running_median_of_five_test(seed, size, spikes, noise):
     assert np.array_equal(cleaned, np.where(flagged, medians, values))
     rows, counts = despiked(np.vstack([values, values[::-1]]), [noise, noise])
     assert counts.tolist() == [count, count] and np.array_equal(rows[0], cleaned)
+
+
+def median_of_five_cleaned(values: np.ndarray, limit: float) -> tuple[np.ndarray, int]:
+    """The despiking rule by sorting each window of five (edges repeated)."""
+    padded = np.concatenate(([values[0]] * 2, values, [values[-1]] * 2))
+    medians = np.array([np.sort(padded[i : i + 5])[2] for i in range(values.size)])
+    flagged = np.abs(values - medians) > limit
+    return np.where(flagged, medians, values), int(flagged.sum())
+
+
+def test_despiked_on_every_short_log_around_the_limit():
+    # Truth: median_of_five_cleaned, on every log of up to 5 samples over levels on either
+    # side of the 5 gf limit (noise 0), where a shortcut that skips the ends would miss one.
+    levels = (0.0, 4.0, 5.0, 8.0, 10.5)
+    for size in range(1, 6):
+        for combination in np.ndindex(*(len(levels),) * size):
+            values = np.array([levels[k] for k in combination])
+            expected, count = median_of_five_cleaned(values, 5.0)
+            cleaned, spikes = despiked(values, 0.0)
+            assert spikes == count and np.array_equal(cleaned, expected)
+    assert despiked(np.array([0.0, 4.0, 8.0, 0.0]), 0.0)[1] == 1
+
+
+def test_window_counts_are_the_exact_floors_of_the_log_spaced_lengths():
+    # Truth: floor(6 (L / 6)^(k / 15)) in integers: the largest m with m^15 <= 6^(15 - k) L^k.
+    for longest in (6, 7, 48, 162, 192, 384, 500, 750, 1296, 3072, 20000):
+        exact = set()
+        for k in range(16):
+            target, m = 6 ** (15 - k) * longest**k, int(6 * (longest / 6) ** (k / 15))
+            while m**15 > target:
+                m -= 1
+            while (m + 1) ** 15 <= target:
+                m += 1
+            exact.add(m)
+        assert _window_counts(longest).tolist() == sorted(exact)
 
 
 def test_value_at_reads_a_list_of_channels_as_rows():

@@ -178,3 +178,16 @@ def test_a_base_falling_3_percent_short_is_warned_of():
         result["status"] == "ok"
         and "weight: the base measured 291.0 gf, 3.0% under the nominal 300 gf" in result["warnings"]
     )
+
+
+def test_a_log_in_single_precision_or_integers_is_analysed_in_double():
+    """Another reader may hand over float32 or integer arrays: the analysis converts them once,
+    so the result is the float64 analysis of the same values (before, taring in place would
+    have kept float32, and an integer log failed). Truth: the same values given as float64."""
+    trace = parallel_trace(np.random.default_rng(8), 300.0, 0.55, 60.0)
+    log = sample(trace, 1000, trace.liftoff_s + 0.6, 0.5, seed=8)
+    for dtype in (np.float32, np.int64):
+        arrays = [log.time_s] + [np.round(a).astype(dtype) for a in (log.grip_thumb_gf, log.grip_index_gf, log.base_gf)]
+        narrow = TrialLog(log.time_s.astype(np.float32) if dtype == np.float32 else log.time_s, *arrays[1:], 0)
+        wide = TrialLog(*(np.asarray(a, dtype=float) for a in (narrow.time_s, *arrays[1:])), 0)
+        assert analyse_log(narrow, 300.0, 0.55) == analyse_log(wide, 300.0, 0.55)
