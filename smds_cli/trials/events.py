@@ -67,8 +67,8 @@ MIN_SG_SAMPLES = 5
 @dataclass(frozen=True)
 class Forces:
     """What the events are read from: tared forces (gf) at a steady rate, the baseline's length
-    in samples, the lift-off (time and the index where the in-air plateau ends), and how the
-    grip combines the digits."""
+    in samples, the lift-off (time and the index where the in-air plateau ends), how the grip
+    combines the digits, and the baseline noise of thumb, index and load (NaN: estimated here)."""
 
     time_s: np.ndarray
     thumb_gf: np.ndarray
@@ -79,6 +79,7 @@ class Forces:
     liftoff_s: float
     plateau_stop: int
     grip: str = "mean"  # how grip_gf combines the digits: thumb, index, mean or min
+    noise_gf: tuple[float, float, float] = (float("nan"),) * 3
 
     @property
     def rate_hz(self) -> float:
@@ -155,11 +156,17 @@ def reference_index(force: np.ndarray, baseline: int, stop: int) -> tuple[int, f
 
 
 def threshold_crossing(
-    rate: np.ndarray, reference: int, baseline: int, rate_hz: float, force: np.ndarray | None = None
+    rate: np.ndarray,
+    reference: int,
+    baseline: int,
+    rate_hz: float,
+    force: np.ndarray | None = None,
+    noise_gf: float = float("nan"),
 ) -> int:
     """Step 2: from the reference back to where the rate last stayed at or below the baseline's
     mean + ``ONSET_SD`` SD; the first sample of the run above it. With the tared ``force``, from
-    a crossing where it is above rest back through the rises before (step 2's second part)."""
+    a crossing where it is above rest back through the rises before (step 2's second part);
+    ``noise_gf``: the force's baseline noise if known (else estimated from the baseline)."""
     resting = rate[:baseline]
     mean = float(np.add.reduce(resting)) / resting.size  # np.mean and np.std cost four times as much
     deviation = resting - mean
@@ -168,7 +175,7 @@ def threshold_crossing(
     crossing = _last(rate[: reference + 1] <= threshold) + 1
     if force is None:
         return crossing
-    rest_gf = ONSET_REST_SD * noise_sd_gf(force[:baseline])
+    rest_gf = ONSET_REST_SD * (noise_gf if np.isfinite(noise_gf) else noise_sd_gf(force[:baseline]))
     for _ in range(MAX_RISES):
         if crossing <= baseline or force[crossing] <= rest_gf:
             break
@@ -275,15 +282,22 @@ def is_steady(time_s: np.ndarray) -> bool:
 
 
 def onset_s(
-    time_s: np.ndarray, force: np.ndarray, stop: int, baseline: int, rate_hz: float, steady: bool = False
+    time_s: np.ndarray,
+    force: np.ndarray,
+    stop: int,
+    baseline: int,
+    rate_hz: float,
+    steady: bool = False,
+    noise_gf: float = float("nan"),
 ) -> float:
     """Steps 1-3 for one tared force whose peak is sought up to sample ``stop``: the onset time
-    (NaN if it never rises); ``steady`` as :func:`refined_onset`."""
+    (NaN if it never rises); ``steady`` as :func:`refined_onset`, ``noise_gf`` as
+    :func:`threshold_crossing`."""
     reference, peak = reference_index(force, baseline, stop)
     if reference < 0:
         return float("nan")
     rate = force_rate(force[: min(force.size, reference + rate_kernel(rate_hz).size)], rate_hz)
-    crossing = threshold_crossing(rate, reference, baseline, rate_hz, force)
+    crossing = threshold_crossing(rate, reference, baseline, rate_hz, force, noise_gf)
     return refined_onset(time_s, force, crossing, peak, steady)
 
 
@@ -335,11 +349,12 @@ def timing_events(forces: Forces) -> dict[str, float]:
     rate_hz, time_s, baseline = forces.rate_hz, forces.time_s, forces.baseline
     liftoff = int(np.searchsorted(time_s, forces.liftoff_s))
     steady = is_steady(time_s)
+    thumb_noise, index_noise, load_noise = forces.noise_gf
     touches = [
-        onset_s(time_s, digit, forces.plateau_stop, baseline, rate_hz, steady)
-        for digit in (forces.thumb_gf, forces.index_gf)
+        onset_s(time_s, digit, forces.plateau_stop, baseline, rate_hz, steady, noise)
+        for digit, noise in ((forces.thumb_gf, thumb_noise), (forces.index_gf, index_noise))
     ]
-    load_start = onset_s(time_s, forces.load_gf, liftoff, baseline, rate_hz, steady)
+    load_start = onset_s(time_s, forces.load_gf, liftoff, baseline, rate_hz, steady, load_noise)
     found = [touch for touch in touches if np.isfinite(touch)]
     first_touch = min(found) if found else float("nan")
     events = {

@@ -169,14 +169,17 @@ def _clean_channels(channels: np.ndarray, baseline: int, noise: dict, warnings: 
     return clean
 
 
-def _tared_forces(log: TrialLog, clean: np.ndarray, baseline: int, liftoff: Liftoff, grip: GripChoice) -> Forces:
+def _tared_forces(
+    log: TrialLog, clean: np.ndarray, baseline: int, liftoff: Liftoff, grip: GripChoice, noise_gf: dict
+) -> Forces:
     """The tared grips, their combination ``grip``, and the load the fingers carry (rest level
-    minus base): what the events are read from."""
+    minus base), with each channel's baseline noise: what the events are read from."""
     thumb, index = clean[0], clean[1]
     combined = {"thumb": thumb, "index": index, "mean": (thumb + index) / 2.0}
     grip_gf = combined[grip] if grip in combined else np.minimum(thumb, index)
     load = liftoff.rest_level_gf - clean[2]
-    return Forces(log.time_s, thumb, index, grip_gf, load, baseline, liftoff.time_s, liftoff.plateau_stop, grip)
+    noise = (noise_gf["thumb"], noise_gf["index"], noise_gf["base"])
+    return Forces(log.time_s, thumb, index, grip_gf, load, baseline, liftoff.time_s, liftoff.plateau_stop, grip, noise)
 
 
 def _hold_grip(
@@ -258,7 +261,7 @@ def measure_trial(
     held = options.hold_s * (log.time_s.size - 1) / float(log.time_s[-1] - log.time_s[0])
     error_gf = _level_error_gf(liftoff.noise_gf, baseline, held)
     _weight_check(measured, error_gf, weight_gf, options.weight_tolerance, warnings)
-    forces = _tared_forces(log, clean, baseline, liftoff, options.grip)
+    forces = _tared_forces(log, clean, baseline, liftoff, options.grip, noise)
     grip = _grip_at_liftoff(forces, liftoff, noise, options.grip)
     weight = weight_gf if options.weight_source == "nominal" else measured
     slip = float(slip_grip_force_gf(weight, cof))
