@@ -16,7 +16,7 @@ contact, the load-phase start):
    dipped under the threshold before the loading phase): step back to the end of the run above
    the threshold before it, if the force is above rest there too, and apply the rule again
    from there (at most ``MAX_RISES`` times). The published rule alone puts such a touch at the
-   loading phase's start, up to 150 ms late.
+   loading phase's start (up to 160 ms late on smds synth's traces).
 3. Refinement: the rule of step 2 sits up to half a smoothing window from the true onset (early
    where the force starts with a kink, late where it starts smoothly), so a hinge
    f = c (t - t0)^q (f tared: 0 before t0) is fitted by least squares to the force from
