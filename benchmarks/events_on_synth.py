@@ -30,6 +30,7 @@ def main() -> None:
     args = parser.parse_args()
     rng = np.random.default_rng(args.seed)
     errors = {cof: [] for cof in COFS}
+    rejected = 0
     for _ in range(args.trials):
         weight, cof = float(rng.choice([300.0, 500.0, 700.0])), float(rng.choice(COFS))
         time_s, channels, times = grip_lift_trace(rng, weight, cof, weight / (2.0 * cof) + 40.0, 1000.0)
@@ -37,11 +38,12 @@ def main() -> None:
         try:
             result = analyse_log(TrialLog(time_s, *noisy, 0), weight, cof)
         except TrialRejected:
+            rejected += 1
             continue
         # The thumb's contact is planted at contact_s (the index's up to 15 ms later, not recorded).
         touch = abs(result["touch_thumb_s"] - times.contact_s)
         errors[cof].append((touch, abs(result["load_start_s"] - times.load_start_s)))
-    print("| CoF | trials | thumb touch median / max (ms) | load start median / max (ms) |")
+    print("| CoF | trials | thumb touch abs. error median / max (ms) | load start abs. error median / max (ms) |")
     print("|---|---|---|---|")
     for cof, rows in errors.items():
         ms = 1000.0 * np.array(rows)
@@ -49,6 +51,7 @@ def main() -> None:
             f"| {cof:g} | {len(rows)} | {np.median(ms[:, 0]):.1f} / {ms[:, 0].max():.1f} "
             f"| {np.median(ms[:, 1]):.1f} / {ms[:, 1].max():.1f} |"
         )
+    print(f"{rejected} of {args.trials} trials rejected")
 
 
 if __name__ == "__main__":

@@ -15,8 +15,12 @@ contact, the load-phase start):
    rest at that crossing began to rise before it (a preload that levelled off, so its rate
    dipped under the threshold before the loading phase): step back to the end of the run above
    the threshold before it, if the force is above rest there too, and apply the rule again
-   from there (at most ``MAX_RISES`` times). The published rule alone puts such a touch at the
-   loading phase's start (up to 160 ms late on smds synth's traces).
+   from there (at most ``MAX_RISES`` times); the hinge fit of step 3 then ends within that
+   rise (half its height), which may never reach a share of the peak. The published rule
+   alone puts such a touch at the loading phase's start (up to 160 ms late on smds synth's
+   traces). The same holds for the load, and for any force that is above rest before its
+   onset: a drift, a creep, an offset step or what is left after a release counts as an
+   earlier rise, so such a touch comes early (README).
 3. Refinement: the rule of step 2 sits up to half a smoothing window from the true onset (early
    where the force starts with a kink, late where it starts smoothly), so a hinge
    f = c (t - t0)^q (f tared: 0 before t0) is fitted by least squares to the force from
@@ -47,8 +51,8 @@ SG_WINDOW_S = 0.062
 SG_ORDER = 3
 PEAK_RATE_ORDER = 2  # inside the segment the slope of a line: no overshoot at a kink
 ONSET_SD = 4.0
-ONSET_REST_SD = 10.0
-MAX_RISES = 8
+ONSET_REST_SD = 10.0  # a force this many noise SDs above rest at a crossing began to rise earlier
+MAX_RISES = 8  # earlier rises stepped back through at most (noise can make many short ones)
 REFERENCE_SHARE = 0.25
 ONSET_LOOKBACK_S = 0.15
 ONSET_TOP_SHARE = 0.02
@@ -155,32 +159,30 @@ def reference_index(force: np.ndarray, baseline: int, stop: int) -> tuple[int, f
     return (baseline + below if below >= 0 else -1), float(force[peak])
 
 
-def threshold_crossing(
-    rate: np.ndarray,
-    reference: int,
-    baseline: int,
-    rate_hz: float,
-    force: np.ndarray | None = None,
-    noise_gf: float = float("nan"),
-) -> int:
-    """Step 2: from the reference back to where the rate last stayed at or below the baseline's
-    mean + ``ONSET_SD`` SD; the first sample of the run above it. With the tared ``force``, from
-    a crossing where it is above rest back through the rises before (step 2's second part);
-    ``noise_gf``: the force's baseline noise if known (else estimated from the baseline)."""
+def threshold_crossing(rate: np.ndarray, reference: int, baseline: int, rate_hz: float) -> tuple[int, float]:
+    """Step 2 (the published rule): from the reference back to where the rate last stayed at or
+    below the baseline's mean + ``ONSET_SD`` SD; the first sample of the run above it, and that
+    threshold (gf/s)."""
     resting = rate[:baseline]
     mean = float(np.add.reduce(resting)) / resting.size  # np.mean and np.std cost four times as much
     deviation = resting - mean
     sd = (float(deviation @ deviation) / resting.size) ** 0.5
     threshold = mean + ONSET_SD * max(sd, rate_noise_floor(rate_hz))
-    crossing = _last(rate[: reference + 1] <= threshold) + 1
-    if force is None:
-        return crossing
-    rest_gf = ONSET_REST_SD * (noise_gf if np.isfinite(noise_gf) else noise_sd_gf(force[:baseline]))
+    return _last(rate[: reference + 1] <= threshold) + 1, threshold
+
+
+def earliest_rise(
+    rate: np.ndarray, force: np.ndarray, crossing: int, baseline: int, threshold: float, noise_gf: float
+) -> int:
+    """Step 2, second part: from a crossing where the tared force is still above rest (more than
+    ``ONSET_REST_SD`` times its baseline noise ``noise_gf``) back through the rise before it, if
+    the force is above rest there too, and the published rule again from there."""
+    above_rest_gf = ONSET_REST_SD * max(noise_gf, NOISE_FLOOR_GF)
     for _ in range(MAX_RISES):
-        if crossing <= baseline or force[crossing] <= rest_gf:
+        if crossing <= baseline or force[crossing] <= above_rest_gf:
             break
         earlier = _last(rate[:crossing] > threshold)  # where the rise before this one ended
-        if earlier < baseline or force[earlier] <= rest_gf:
+        if earlier < baseline or force[earlier] <= above_rest_gf:
             break
         crossing = _last(rate[: earlier + 1] <= threshold) + 1
     return crossing
@@ -291,13 +293,17 @@ def onset_s(
     noise_gf: float = float("nan"),
 ) -> float:
     """Steps 1-3 for one tared force whose peak is sought up to sample ``stop``: the onset time
-    (NaN if it never rises); ``steady`` as :func:`refined_onset`, ``noise_gf`` as
-    :func:`threshold_crossing`."""
+    (NaN if it never rises); ``steady`` as :func:`refined_onset`; ``noise_gf`` the force's
+    baseline noise (NaN: estimated from the baseline)."""
     reference, peak = reference_index(force, baseline, stop)
     if reference < 0:
         return float("nan")
     rate = force_rate(force[: min(force.size, reference + rate_kernel(rate_hz).size)], rate_hz)
-    crossing = threshold_crossing(rate, reference, baseline, rate_hz, force, noise_gf)
+    published, threshold = threshold_crossing(rate, reference, baseline, rate_hz)
+    noise_gf = noise_gf if np.isfinite(noise_gf) else noise_sd_gf(force[:baseline])
+    crossing = earliest_rise(rate, force, published, baseline, threshold, noise_gf)
+    if crossing < published:  # fit the earlier rise itself: it may never reach a share of the peak
+        peak = min(peak, 0.5 * float(np.max(force[crossing:published])) / ONSET_TOP_SHARE)
     return refined_onset(time_s, force, crossing, peak, steady)
 
 

@@ -8,14 +8,19 @@ from hypothesis import settings as hypothesis_settings
 from hypothesis import strategies as st
 from scipy.signal import savgol_filter
 
+from smds_cli.trials.baseline import noise_sd_gf
 from smds_cli.trials.events import (
     ONSET_POWERS,
     _hinge_sse,
     _steady_hinge_sse,
+    earliest_rise,
     force_rate,
     is_steady,
     peak_rate,
+    rate_kernel,
+    reference_index,
     sg_window,
+    threshold_crossing,
 )
 from smds_cli.trials.logs import TrialLog
 from smds_cli.trials.trial import AnalysisOptions, analyse_log
@@ -47,17 +52,41 @@ def test_onsets_with_half_a_gf_of_noise(kind, exponent):
 
 
 @pytest.mark.parametrize("kind", ["linear", "power", "minjerk"])
-@pytest.mark.parametrize(("rise_s", "gap_s"), [(0.08, 0.0), (0.08, 0.04), (0.15, 0.0), (0.15, 0.04)])
-def test_a_touch_with_a_preload_that_levels_off_is_found_at_the_contact(kind, rise_s, gap_s):
+@pytest.mark.parametrize(
+    ("rise_s", "gap_s", "level_gf"),
+    [(0.08, 0.0, 30.0), (0.08, 0.04, 30.0), (0.15, 0.0, 30.0), (0.15, 0.04, 30.0), (0.08, 0.04, 6.0)],
+)
+def test_a_touch_with_a_preload_that_levels_off_is_found_at_the_contact(kind, rise_s, gap_s, level_gf):
     """The grip rises at contact to a preload, levels off (its rate dips under the threshold)
-    and rises again with the load: the touch is the contact, not the loading phase's start
-    (the published rule alone put it 20-90 ms late here). Truth: the contact times written
-    into the formulas (0.4 s, 0.412 s)."""
-    trace = preloaded_trace(kind, rise_s, gap_s)
+    and rises again with the load: the touch is the contact, not the loading phase's start (the
+    published rule alone was 15 ms early to 90 ms late here), and a 6 gf preload, which never
+    reaches 2 % of the peak, is fitted on its own rise (it came 100-160 ms early). Truth: the
+    contact and load-start times written into the formulas."""
+    trace = preloaded_trace(kind, rise_s, gap_s, level_gf)
     for noise_gf, seed in ((0.0, 0), (0.5, 1), (0.5, 2)):
         result = analyse_log(sample(trace, 1000, trace.liftoff_s + 0.6, noise_gf, seed=seed), 300.0, 0.55)
         touches = np.array([result["touch_thumb_s"], result["touch_index_s"]])
-        assert np.max(np.abs(touches - [0.4, 0.412])) < 0.010
+        assert np.max(np.abs(touches - [trace.thumb.onset_s, trace.index.onset_s])) < 0.010
+        if kind == "linear" or noise_gf == 0.0:  # t^1.5 and minimum-jerk loads start smoothly: below
+            assert abs(result["load_start_s"] - trace.load.onset_s) < 0.010
+
+
+@pytest.mark.parametrize(("kind", "exponent"), [("linear", 1.0), ("power", 0.7), ("power", 1.5), ("minjerk", 1.0)])
+def test_an_onset_from_rest_is_the_published_rule(kind, exponent):
+    """Forces that leave rest once (no preload): the step back through earlier rises never
+    moves the published crossing, on any channel, with or without noise. Truth: the published
+    rule alone (threshold_crossing)."""
+    for seed, lag_s in enumerate([0.06, 0.1, 0.15]):
+        trace = event_trace(kind, exponent, lag_s)
+        for noise_gf in (0.0, 0.5, 1.0):
+            log = sample(trace, 1000, trace.liftoff_s + 0.6, noise_gf, seed=seed)
+            baseline = int(np.searchsorted(log.time_s, log.time_s[0] + 0.2, side="right"))
+            for force in (log.grip_thumb_gf, log.grip_index_gf, 300.0 - log.base_gf):
+                reference, _ = reference_index(force, baseline, force.size)
+                rate = force_rate(force[: reference + rate_kernel(1000.0).size], 1000.0)
+                crossing, threshold = threshold_crossing(rate, reference, baseline, 1000.0)
+                noise = noise_sd_gf(force[:baseline])
+                assert earliest_rise(rate, force, crossing, baseline, threshold, noise) == crossing
 
 
 def test_smooth_onsets_in_noise_are_only_known_to_tens_of_ms():
