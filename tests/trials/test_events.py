@@ -10,6 +10,7 @@ from scipy.signal import savgol_filter
 
 from smds_cli.trials.baseline import noise_sd_gf
 from smds_cli.trials.events import (
+    MAX_RISES,
     ONSET_POWERS,
     _hinge_sse,
     _steady_hinge_sse,
@@ -197,3 +198,26 @@ def test_onsets_on_unevenly_spaced_samples():
     assert not is_steady(uneven.time_s)
     result = analyse_log(uneven, 300.0, 0.55)
     assert np.max(np.abs(onsets(result) - truths(trace))) < 0.010
+
+
+def rise_case(segments):
+    """A hand-made rate (gf/s) and tared force (gf): (samples, rate, force) per segment."""
+    rate = np.concatenate([np.full(n, r, dtype=float) for n, r, _ in segments])
+    force = np.concatenate([np.full(n, f, dtype=float) for n, _, f in segments])
+    return rate, force
+
+
+@pytest.mark.parametrize(
+    ("segments", "crossing", "expected", "why"),
+    [
+        # baseline 10 samples; threshold 1 gf/s; noise 0.1 gf, so "above rest" is above 1 gf
+        ([(10, 0, 0), (5, 5, 20), (10, 0, 20), (5, 5, 40)], 25, 10, "a preload: step back to its start"),
+        ([(10, 0, 0), (5, 5, 20), (10, 0, 0.5), (1, 5, 0.5), (4, 5, 40)], 25, 25, "at rest at the crossing (re-grasp)"),
+        ([(10, 0, 0), (5, 5, 0.5), (10, 0, 3), (5, 5, 40)], 25, 25, "the earlier run is at rest (a creep after it)"),
+        ([(10, 0, 0)] + [(1, 5, 5), (1, 0, 5)] * 20 + [(5, 5, 40)], 50, 50 - 2 * MAX_RISES, "at most MAX_RISES steps"),
+    ],
+)
+def test_earliest_rise_follows_its_rule(segments, crossing, expected, why):
+    # Truth: the rule as the docstring states it, on arrays where each step is visible by eye.
+    rate, force = rise_case(segments)
+    assert earliest_rise(rate, force, crossing, 10, 1.0, 0.1) == expected, why
