@@ -196,6 +196,12 @@ def _tiny(dtype: np.dtype) -> float:
     return _TINY.get(dtype.char) or float(np.finfo(dtype).tiny)
 
 
+def _residual(rise: np.ndarray, across: np.ndarray, power: np.ndarray) -> np.ndarray:
+    """Least squares' residual sum for each hinge h fitted to ``rise`` at its best scale: the
+    total minus (rise . h)^2 / (h . h), from ``across`` = rise . h and ``power`` = h . h."""
+    return float(rise @ rise) - across**2 / np.maximum(power, _tiny(power.dtype))
+
+
 def _hinge_sse(time_s, rise, onsets, powers):
     """Least-squares error of c (t - t0)^q through ``rise`` for every (q, t0): shape (q, t0).
     Every power q must be positive, the onsets ascending. Samples before the first onset are 0
@@ -205,8 +211,7 @@ def _hinge_sse(time_s, rise, onsets, powers):
     log_lag = np.log(lag, out=np.full_like(lag, -np.inf), where=lag > 0)  # exp(q (-inf)) = 0 at t <= t0
     shaped = np.exp(powers[:, None, None] * log_lag)
     across = shaped @ rise[first:]
-    power = np.einsum("qkn,qkn->qk", shaped, shaped)
-    return float(rise @ rise) - across**2 / np.maximum(power, _tiny(power.dtype))
+    return _residual(rise, across, np.einsum("qkn,qkn->qk", shaped, shaped))
 
 
 @functools.lru_cache(maxsize=256)
@@ -229,8 +234,7 @@ def _steady_hinge_sse(rise: np.ndarray, every: int, count: int) -> np.ndarray:
     each hinge's sum of squares depend only on the grid and are kept."""
     rise = np.asarray(rise, dtype=float)
     table, samples, power = _steady_grid(rise.size, every, count)
-    across = table @ np.concatenate((rise, [0.0]))[samples]
-    return float(rise @ rise) - across**2 / np.maximum(power, _tiny(power.dtype))
+    return _residual(rise, table @ np.concatenate((rise, [0.0]))[samples], power)
 
 
 def _thinned(start: int, stop: int, most: int) -> slice:
@@ -248,8 +252,7 @@ def refined_onset(time_s: np.ndarray, force: np.ndarray, crossing: int, peak_gf:
     dt = float(time_s[min(crossing + 1, time_s.size - 1)] - time_s[max(crossing - 1, 0)]) / 2.0
     start = max(0, crossing - int(round(ONSET_LOOKBACK_S / dt)))
     above = force[crossing:] >= ONSET_TOP_SHARE * peak_gf
-    reached = int(np.argmax(above)) if above.size else 0  # argmax stops at the first True
-    reached = reached if above.size and above[reached] else 0
+    reached = int(np.argmax(above)) if above.size else 0  # the first True; 0 if none
     stop = min(force.size, max(crossing + reached + 1, crossing + int(round(ONSET_AFTER_S / dt))))
     coarse = _thinned(start, stop, COARSE_SAMPLES)
     origin = time_s[crossing]

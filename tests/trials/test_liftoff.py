@@ -181,19 +181,15 @@ def test_dwelling_in_a_band_that_flickers_falls_back_to_one_scan():
     noise=st.floats(0.0, 3.0),
 )
 def test_despiked_is_a_running_median_of_five_test(seed, size, spikes, noise):
-    # Truth: medians by sorting each window of five (edges repeated), then the replacement rule;
-    # whatever the shortcut for logs without a step, the result must be this one.
+    # Truth: median_of_five_cleaned (medians by sorting); whatever the shortcut for logs without
+    # a step, the result must be this one.
     rng = np.random.default_rng(seed)
     values = np.cumsum(rng.normal(0.0, 2.0, size))
     for at, height in spikes:
         values[at % size] += height
-    padded = np.concatenate(([values[0]] * 2, values, [values[-1]] * 2))
-    medians = np.array([np.sort(padded[i : i + 5])[2] for i in range(size)])
-    limit = max(8.0 * noise, 5.0)
-    flagged = np.abs(values - medians) > limit
+    expected, expected_count = median_of_five_cleaned(values, max(8.0 * noise, 5.0))
     cleaned, count = despiked(values, noise)
-    assert count == int(flagged.sum())
-    assert np.array_equal(cleaned, np.where(flagged, medians, values))
+    assert count == expected_count and np.array_equal(cleaned, expected)
     rows, counts = despiked(np.vstack([values, values[::-1]]), [noise, noise])
     assert counts.tolist() == [count, count] and np.array_equal(rows[0], cleaned)
 
