@@ -49,6 +49,13 @@ class Command(TyperCommand):
 
 
 FisOption = Annotated[str, typer.Option("--fis", help="Fuzzy system: a preset name (paper) or a .json/.fis file.")]
+MarginOutputOption = Annotated[
+    str | None,
+    typer.Option(
+        "--output",
+        help="The system's output that is the safety margin (default: the one named Sm_s, or its only output).",
+    ),
+]
 FormatOption = Annotated[
     OutputFormat, typer.Option("--format", "-f", help="Output format: a terminal table, or csv, json, markdown, latex.")
 ]

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from smds_cli.cli.app import FisOption, FormatOption, OutOption, handle_errors
+from smds_cli.cli.app import FisOption, FormatOption, MarginOutputOption, OutOption, handle_errors
 from smds_cli.cli.console import OutputFormat, emit, inputs
 from smds_cli.datasets import dataset_path
 from smds_cli.fuzzy.loading import load_fis
@@ -23,6 +23,7 @@ def compare_command(
         typer.Option(help="Human optimum table (optimum.csv from smds analyze); default: the paper's Tables 3-4."),
     ] = None,
     fis: FisOption = "paper",
+    output: MarginOutputOption = None,
     fmt: FormatOption = OutputFormat.table,
     out: OutOption = None,
 ) -> None:
@@ -31,7 +32,7 @@ def compare_command(
     Example: smds compare --human reports/analysis/optimum.csv --fis smds.json
     """
     table = read_human_table(human if human is not None else dataset_path("paper", "human_optimum.csv"))
-    result = compare(load_fis(fis), table)
+    result = compare(load_fis(fis), table, output)
     tidy = (
         result.points
         if fmt is OutputFormat.csv

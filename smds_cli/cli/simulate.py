@@ -6,7 +6,7 @@ from typing import Annotated
 
 import typer
 
-from smds_cli.cli.app import FisOption, FormatOption, OutOption, handle_errors
+from smds_cli.cli.app import FisOption, FormatOption, MarginOutputOption, OutOption, handle_errors
 from smds_cli.cli.console import (
     OutputFormat,
     SimulationMode,
@@ -25,6 +25,7 @@ from smds_cli.paper.layouts import grasp_layouts, lift_layouts
 @handle_errors
 def simulate(
     fis: FisOption = "paper",
+    output: MarginOutputOption = None,
     mode: Annotated[
         SimulationMode,
         typer.Option(help="lift: Tables 7-8 (Figure 14); grasp: the closed loop of Table 6 and Figures 12-13."),
@@ -64,12 +65,14 @@ def simulate(
             parse_numbers(cofs, "--cofs", PAPER_COFS),
             ("--weights", "--cofs"),
         )
-        lift = simulate_lift(system, weights_gf, frictions)
+        lift = simulate_lift(system, weights_gf, frictions, output)
         emit(lift, lift_layouts(lift), fmt, out, inputs(fis))
         return
     given = {name.lstrip("-").replace("-", "_"): value for name, value in grasp_options.items() if value is not None}
     settings = GraspSettings(**{k: v for k, v in given.items() if k != "cof"})
-    series = simulate_grasp(system, check_cofs(parse_numbers(cof, "--cof", GRASP_COFS), "--cof"), settings)
+    series = simulate_grasp(
+        system, check_cofs(parse_numbers(cof, "--cof", GRASP_COFS), "--cof"), settings, output=output
+    )
     summary = grasp_summary(series, settings)
     layouts = grasp_layouts(series, summary)
     tidy = series if fmt is OutputFormat.csv else {"series": series, "summary": summary}

@@ -14,10 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from smds_cli.control.inputs import slip_point_inputs
 from smds_cli.control.lifting import check_cofs
 from smds_cli.errors import InputDataError, InputRangeWarning, check_settings
 from smds_cli.fuzzy.inference import evaluate
+from smds_cli.fuzzy.slip_point import margin_output_index, slip_point_inputs
 from smds_cli.fuzzy.system import FuzzySystem
 from smds_cli.trials.margins import safety_margin_pct, tangential_force_gf
 
@@ -69,6 +69,7 @@ def simulate_grasp(
     cofs: Sequence[float] = GRASP_COFS,
     settings: GraspSettings = GraspSettings(),
     progress: Callable[[int], None] | None = None,
+    output: str | None = None,
 ) -> pd.DataFrame:
     """The closed grasp loop of Figure 11 for every CoF at once, one row per CoF and step.
 
@@ -80,10 +81,12 @@ def simulate_grasp(
     3. Otherwise Sm_s = SMDS(Ft_s, Fn_s) and Sm% = 2 mu Sm_s / Ft_s x 100 (eq. 7).
 
     Table 6 (mu = 0.21) is steps 0 to 10. ``progress`` is called with each step number. The
-    system's inputs are matched by name (Ft_s, Fn_s), in whatever order it lists them. Only a
+    system's inputs are matched by name (Ft_s, Fn_s), in whatever order it lists them, and Sm_s is
+    its output named ``output`` (default Sm_s, or its only output). Only a
     system whose ranges end before the loop's limits is evaluated outside them, with a warning.
     """
     frictions = check_cofs(cofs)
+    column = margin_output_index(system, output)
     grip = np.full(frictions.size, settings.initial_grip_gf)
     running = np.ones(frictions.size, dtype=bool)
     records = [_step_record(frictions, 0, 0.0, np.nan, grip, np.nan)]
@@ -97,7 +100,7 @@ def simulate_grasp(
         if index.size == 0:
             break
         evaluation = evaluate(system, slip_point_inputs(system, ft, grip[index]), warn=False, keep_firing=False)
-        sm = evaluation.outputs[:, 0]
+        sm = evaluation.outputs[:, column]
         outside += int(evaluation.out_of_range.any(axis=1).sum())
         records.append(_step_record(frictions[index], step, round(step * settings.step_s, 10), ft, grip[index], sm))
         if progress is not None:

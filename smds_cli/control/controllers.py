@@ -16,11 +16,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from smds_cli.control.inputs import slip_point_columns, slip_point_inputs
 from smds_cli.datasets import dataset_path
 from smds_cli.errors import InputDataError
 from smds_cli.fuzzy.inference import evaluate
 from smds_cli.fuzzy.loading import PRESETS, load_fis
+from smds_cli.fuzzy.slip_point import margin_output_index, slip_point_columns, slip_point_inputs
 from smds_cli.fuzzy.system import FuzzySystem
 from smds_cli.trials.human_table import read_human_table, usable_points
 from smds_cli.trials.margins import safety_margin_pct
@@ -34,17 +34,21 @@ CONTROLLER_FORMS = (
 
 @dataclass(frozen=True)
 class FuzzyMargin:
-    """An SMDS: the margin is its output at (Ft_s, Fn_s), inputs matched by name."""
+    """An SMDS: the margin is its output ``output`` (default Sm_s, or its only output) at
+    (Ft_s, Fn_s); inputs and output matched by name."""
 
     label: str
     system: FuzzySystem = field(repr=False)
+    output: str | None = None
 
     def __post_init__(self) -> None:
         slip_point_columns(self.system)
+        margin_output_index(self.system, self.output)
 
     def margin_gf(self, ft_gf: np.ndarray, fn_gf: np.ndarray) -> np.ndarray:
         inputs = slip_point_inputs(self.system, ft_gf, fn_gf)
-        return evaluate(self.system, inputs, warn=False, keep_firing=False).outputs[:, 0]
+        column = margin_output_index(self.system, self.output)
+        return evaluate(self.system, inputs, warn=False, keep_firing=False).outputs[:, column]
 
 
 @dataclass(frozen=True)

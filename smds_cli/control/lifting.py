@@ -16,9 +16,9 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from smds_cli.control.inputs import slip_point_inputs
 from smds_cli.errors import InputDataError
 from smds_cli.fuzzy.inference import evaluate
+from smds_cli.fuzzy.slip_point import margin_output_index, slip_point_inputs
 from smds_cli.fuzzy.system import FuzzySystem
 from smds_cli.trials.margins import MAX_COF, MAX_WEIGHT_GF, safety_margin_pct, slip_grip_force_gf
 
@@ -86,20 +86,24 @@ def check_lift(
     return weights, frictions
 
 
-def lift_margins(system: FuzzySystem, weights_gf: np.ndarray, cofs: np.ndarray) -> pd.DataFrame:
+def lift_margins(
+    system: FuzzySystem, weights_gf: np.ndarray, cofs: np.ndarray, output: str | None = None
+) -> pd.DataFrame:
     """The lifting derivation at paired points: row k is weight k lifted at CoF k.
 
     Columns: ``weight_gf, cof, fn_gf`` (the slip grip force W / 2 mu, eq. 6 with Ft_s = W),
     ``sm_gf`` (the SMDS output) and ``sm_pct`` (eq. 7), unrounded, and ``outside_range``: an
     input beyond the SMDS's declared range (the paper's 0.07 and 0.14 CoF cells ask for up to
     6429 gf of a 2800 gf range), evaluated as MATLAB does and flagged, not warned about. The
-    system's inputs are matched by name (Ft_s, Fn_s), in whatever order it lists them.
+    system's inputs are matched by name (Ft_s, Fn_s), in whatever order it lists them, and the
+    margin is its output named ``output`` (default Sm_s, or its only output).
     """
     weights = np.asarray(weights_gf, dtype=float)
     frictions = np.asarray(cofs, dtype=float)
     fn = slip_grips_gf(weights, frictions)
+    column = margin_output_index(system, output)
     evaluation = evaluate(system, slip_point_inputs(system, weights, fn), warn=False, keep_firing=False)
-    sm = evaluation.outputs[:, 0]
+    sm = evaluation.outputs[:, column]
     return pd.DataFrame(
         {
             "weight_gf": weights,
@@ -114,9 +118,13 @@ def lift_margins(system: FuzzySystem, weights_gf: np.ndarray, cofs: np.ndarray) 
 
 
 def simulate_lift(
-    system: FuzzySystem, weights_gf: Sequence[float] = PAPER_WEIGHTS_GF, cofs: Sequence[float] = PAPER_COFS
+    system: FuzzySystem,
+    weights_gf: Sequence[float] = PAPER_WEIGHTS_GF,
+    cofs: Sequence[float] = PAPER_COFS,
+    output: str | None = None,
 ) -> pd.DataFrame:
-    """The lifting derivation (Figure 14, Tables 7-8) on the grid of weights x CoFs, CoF-major."""
+    """The lifting derivation (Figure 14, Tables 7-8) on the grid of weights x CoFs, CoF-major;
+    the margin is read from ``output`` (see :func:`lift_margins`)."""
     weights, frictions = check_lift(weights_gf, cofs)
     cof_grid, weight_grid = (a.ravel() for a in np.meshgrid(frictions, weights, indexing="ij"))
-    return lift_margins(system, weight_grid, cof_grid)
+    return lift_margins(system, weight_grid, cof_grid, output)

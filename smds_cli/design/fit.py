@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from smds_cli.fuzzy.slip_point import margin_output_index, slip_point_inputs
 from smds_cli.fuzzy.system import FuzzySystem
 from smds_cli.trials.margins import safety_margin_pct, slip_grip_force_gf
 
@@ -35,11 +36,12 @@ def error_figures(human_gf, smds_gf, human_pct, smds_pct) -> dict[str, float]:
     }
 
 
-def predict_margins(system: FuzzySystem, points: pd.DataFrame) -> np.ndarray:
-    """The system's Sm at each point (weight_gf, cof) lifted at its slip point (eq. 6)."""
+def predict_margins(system: FuzzySystem, points: pd.DataFrame, output: str | None = None) -> np.ndarray:
+    """The system's Sm at each point (weight_gf, cof) lifted at its slip point (eq. 6); inputs
+    and the margin output (``output``, default Sm_s or the only one) matched by name."""
     weights = points["weight_gf"].to_numpy(float)
-    inputs = np.column_stack([weights, slip_grip_force_gf(weights, points["cof"].to_numpy(float))])
-    return system.evaluate(inputs)[:, 0]
+    inputs = slip_point_inputs(system, weights, slip_grip_force_gf(weights, points["cof"].to_numpy(float)))
+    return system.evaluate(inputs)[:, margin_output_index(system, output)]
 
 
 def prediction_figures(points: pd.DataFrame, predicted_gf: np.ndarray) -> dict[str, float]:
@@ -49,6 +51,6 @@ def prediction_figures(points: pd.DataFrame, predicted_gf: np.ndarray) -> dict[s
     return error_figures(points["sm_gf"], predicted, points["sm_pct"], smds_pct)
 
 
-def fit_figures(system: FuzzySystem, points: pd.DataFrame) -> dict[str, float]:
+def fit_figures(system: FuzzySystem, points: pd.DataFrame, output: str | None = None) -> dict[str, float]:
     """Error figures of a system against the human points (SMDS - human)."""
-    return prediction_figures(points, predict_margins(system, points))
+    return prediction_figures(points, predict_margins(system, points, output))

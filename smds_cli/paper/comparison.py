@@ -46,15 +46,16 @@ class Comparison:
         return "human_ci_low_gf" in self.points.columns
 
 
-def compare(system: FuzzySystem, human: pd.DataFrame) -> Comparison:
+def compare(system: FuzzySystem, human: pd.DataFrame, output: str | None = None) -> Comparison:
     """Evaluate the SMDS at every human point with a margin and set the two side by side.
 
-    The SMDS sees each point as the lifting derivation does (Ft_s = W, Fn_s = W / 2 mu).
+    The SMDS sees each point as the lifting derivation does (Ft_s = W, Fn_s = W / 2 mu); its
+    margin is the output named ``output`` (default Sm_s, or its only output).
     """
     points = usable_points(human)
     if points.empty:
         raise InputDataError("human table: no point has a margin (all are OL or insufficient)")
-    predicted = lift_margins(system, points["weight_gf"].to_numpy(float), points["cof"].to_numpy(float))
+    predicted = lift_margins(system, points["weight_gf"].to_numpy(float), points["cof"].to_numpy(float), output)
     result = pd.DataFrame(
         {
             "weight_gf": points["weight_gf"],
