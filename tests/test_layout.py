@@ -20,6 +20,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "smds_cli"
 LAYERS = {
     "smds_cli.errors": ("base", 0),
     "smds_cli.files": ("base", 0),
+    "smds_cli.user_tables": ("base", 0),
     "smds_cli.datasets": ("base", 0),
     "smds_cli.workers": ("base", 0),
     "smds_cli.fuzzy": ("fuzzy", 1),

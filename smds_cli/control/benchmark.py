@@ -25,7 +25,7 @@ from smds_cli.control.lifting import PAPER_COFS
 from smds_cli.control.scenarios import Scenario
 from smds_cli.control.simulation import Outcome, simulate
 from smds_cli.errors import InputDataError
-from smds_cli.files import read_csv_table
+from smds_cli.user_tables import read_csv_table
 from smds_cli.workers import default_workers, map_in_order
 
 UNIT_EPISODES = 20_000  # episodes a worker runs at once, every controller on the same objects

@@ -22,7 +22,7 @@ import pandas as pd
 from smds_cli.control.transport import peak_acceleration_g
 from smds_cli.datasets import datasets_dir
 from smds_cli.errors import InputDataError
-from smds_cli.files import check_regular_file
+from smds_cli.user_tables import check_regular_file
 
 DistributionKind = Literal["constant", "uniform", "log_uniform"]
 SCENARIO_NAMES = ("static", "gentle", "brisk")

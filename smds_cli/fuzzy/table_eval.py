@@ -9,9 +9,9 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.errors import InputDataError
-from smds_cli.files import read_csv_table
 from smds_cli.fuzzy.input_checks import OutOfRangePolicy, check_policy, ranged
 from smds_cli.fuzzy.system import FuzzySystem
+from smds_cli.user_tables import read_csv_table
 
 
 def read_inputs(system: FuzzySystem, path: str | os.PathLike) -> pd.DataFrame:

@@ -7,7 +7,7 @@ import os
 from pathlib import Path
 
 from smds_cli.errors import FisFormatError
-from smds_cli.files import check_regular_file
+from smds_cli.user_tables import check_regular_file
 
 MAX_BYTES = 50_000_000  # far past any fuzzy system; a larger file is not one
 

@@ -16,7 +16,7 @@ from smds_cli.control.controllers import DEFAULT_CONTROLLERS, parse_controllers
 from smds_cli.control.scenarios import load_scenario
 from smds_cli.datasets import dataset_path, table1_margins
 from smds_cli.errors import InputDataError, TrialRejected
-from smds_cli.files import atomic_path, read_csv_table
+from smds_cli.files import atomic_path
 from smds_cli.fuzzy.loading import load_fis
 from smds_cli.output.benchmark_figures import plot_benchmark
 from smds_cli.output.figures import (
@@ -34,6 +34,7 @@ from smds_cli.trials.human_table import read_human_table
 from smds_cli.trials.logs import read_log
 from smds_cli.trials.manifest import read_manifest
 from smds_cli.trials.trial import AnalysisOptions, measure_trial
+from smds_cli.user_tables import read_csv_table
 
 PlotKind = Literal["memberships", "surface", "heatmap", "loop", "comparison", "trial", "margins", "benchmark"]
 

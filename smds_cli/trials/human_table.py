@@ -14,8 +14,8 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.errors import InputDataError
-from smds_cli.files import read_csv_table
 from smds_cli.trials.margins import MAX_COF, MAX_WEIGHT_GF
+from smds_cli.user_tables import read_csv_table
 
 HUMAN_COLUMNS = ["weight_gf", "cof", "status", "n_trials", "n_used", "sm_gf", "sm_pct"]
 INTERVAL_COLUMNS = ["ci_low_gf", "ci_high_gf"]

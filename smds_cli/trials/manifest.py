@@ -17,8 +17,8 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.errors import TrialSetError
-from smds_cli.files import read_csv_table
 from smds_cli.trials.margins import MAX_COF, MAX_WEIGHT_GF
+from smds_cli.user_tables import read_csv_table
 
 MANIFEST_COLUMNS = ["trial_id", "subject", "weight_gf", "cof", "repetition", "file"]
 BAD_ROW_STATUS = "bad_manifest"

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.errors import InputDataError
-from smds_cli.files import read_csv_table
+from smds_cli.user_tables import read_csv_table
 
 TRIAL_TABLE_COLUMNS = ["subject", "weight_gf", "cof", "status", "sm_gf"]  # what the subject bootstrap reads
 
