@@ -9,7 +9,7 @@ import typer
 
 from smds_cli.cli.analyze import EstimatorChoice
 from smds_cli.cli.app import FormatOption, handle_errors
-from smds_cli.cli.console import OutputFormat, consoles, emit, progress_bar
+from smds_cli.cli.console import OutputFormat, choices, consoles, emit, progress_bar
 from smds_cli.design.build import (
     DesignSettings,
     build_fis,
@@ -17,6 +17,8 @@ from smds_cli.design.build import (
     check_output_paths,
     write_system_files,
 )
+from smds_cli.design.output_sets import SystemKind
+from smds_cli.design.sets import MAX_BOOTSTRAP
 from smds_cli.fuzzy.loading import load_fis
 from smds_cli.paper.layouts import design_layouts
 from smds_cli.trials.human_table import read_human_table
@@ -32,7 +34,16 @@ BootstrapOption = Annotated[
     int,
     typer.Option(
         help="Design this many bootstrap resamples and show the spread (0: off): of the points (design "
-        "sensitivity), or with --trials of the subjects (the human optima's uncertainty)."
+        f"sensitivity), or with --trials of the subjects (the human optima's uncertainty); at most {MAX_BOOTSTRAP:,}."
+    ),
+]
+KindChoice = choices("KindChoice", SystemKind)
+KindOption = Annotated[
+    KindChoice,
+    typer.Option(
+        "--type",
+        help="mamdani (centroid, the same output at any number of output samples) or its zero-order "
+        "sugeno form (wtaver, no samples at all): the same rules and outputs.",
     ),
 ]
 TrialsOption = Annotated[
@@ -72,6 +83,7 @@ def build_fis_command(
     trials: TrialsOption = None,
     estimator: EstimatorOption = None,
     seed: Annotated[int, typer.Option(min=0, help="Seed of the bootstrap resamples.")] = 0,
+    kind: KindOption = KindChoice.mamdani,
     fmt: FormatOption = OutputFormat.table,
 ) -> None:
     """Design an SMDS from human optimum margins, with a monotone output surface.
@@ -79,6 +91,8 @@ def build_fis_command(
     Example: smds build-fis datasets/paper/human_optimum.csv --out smds.json
 
     Example: smds build-fis out/optimum.csv --bootstrap 1000 --trials out/trials.csv
+
+    Example: smds build-fis datasets/paper/human_optimum.csv --type sugeno --out sugeno.json
     """
     settings = DesignSettings(
         ft_sets=ft_sets,
@@ -89,6 +103,7 @@ def build_fis_command(
         bootstrap=bootstrap,
         seed=seed,
         estimator=estimator.value if estimator is not None else None,
+        kind=kind.value,
     )
     check_bootstrap_source(settings, trials is not None)
     fis_path = fis_out if fis_out is not None else out.with_suffix(".fis")
@@ -117,7 +132,9 @@ def _tidy(design) -> dict:
         ],
         "selection": design.selection,
         "monotonicity": design.monotonicity,
+        "resolution": design.resolution,
         "rule_table_gf": design.table_gf,
+        "rule_words": design.rule_words,
         "rule_sources": design.rule_sources,
         "spread": design.spread,
         "spread_of": design.spread_of,

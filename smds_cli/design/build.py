@@ -7,14 +7,17 @@ The paper drew its sets and 35 rules by hand from 15 human optima (Tables 3-5). 
    shoulder below the lightest mirrored about the next: the paper's five sets exactly.
 2. Fn_s: a Ruspini partition on the centres of an optimal 1-D clustering of the logarithms
    of the slip forces W / (2 mu) (eq. 6 with Ft_s = W), in whole gf, ending at the grip limit.
-3. Sm_s: a 101-sample grid from 20 % of the margins' spread below the smallest (not below
-   0 gf) to 60 % above the largest, and one spike per rule value on it. With a balanced
-   monotone table the output surface is monotone in both inputs by construction
-   (:mod:`smds_cli.design.monotone` has the proof).
-4. The table: a least-absolute-deviation fit to the points inside that layout, pulled towards
-   a smooth surface by a smoothing weight (:mod:`smds_cli.design.table_fit`, a linear program).
+3. The layout: AND prod, the paper's seven Sm_s sets as equal triangles evenly spaced over the
+   table's values, implication prod, aggregation sum, centroid. The output is then the bilinear
+   interpolation of the rule table at 101, 201 or 1001 output samples and without samples, and
+   monotone in both inputs whenever the table is (:mod:`smds_cli.design.monotone` has the
+   proof); ``kind="sugeno"`` writes the same rules as a zero-order Sugeno system (wtaver).
+4. The table: a least-absolute-deviation fit to the points, non-decreasing along both inputs,
+   pulled towards a smooth surface by a smoothing weight (:mod:`smds_cli.design.table_fit`).
 5. The weight: leave-one-point-out over SMOOTHING_GRID (:mod:`smds_cli.design.validation`);
-   ``--tune`` takes the smallest weight instead, the closest fit the layout allows.
+   ``--tune`` takes the smallest weight instead, the closest fit.
+6. Each cell written with the seven sets: one rule, or two with neighbouring sets and weights
+   that share the cell's value between them (:mod:`smds_cli.design.output_sets`).
 
 With a bootstrap the design is made again on resampled human tables: of the points (how the
 design depends on which are present) or, given the trials behind the table, of the subjects
@@ -33,7 +36,9 @@ import pandas as pd
 
 from smds_cli.design.fit import fit_figures, prediction_figures
 from smds_cli.design.monotone import surface_monotonicity
+from smds_cli.design.output_sets import cell_words
 from smds_cli.design.partitions import characteristic_points
+from smds_cli.design.resolution import resolution_table
 from smds_cli.design.sets import DesignSets, DesignSettings, matched_trials, training_points
 from smds_cli.design.table_fit import cell_strengths
 from smds_cli.design.validation import (
@@ -89,11 +94,13 @@ class Design:
     """A designed SMDS, how it was chosen and how well it fits.
 
     ``label`` names the method built, one of ``methods``: the default, ``--tune`` and any given
-    smoothing side by side. ``table_gf`` and ``rule_sources`` have Table 5's layout (each cell's
-    Sm in gf; 'data' where a human point fires the rule, 'surface' where only the smooth surface
-    and the layout set it);
+    smoothing side by side. ``table_gf``, ``rule_words`` and ``rule_sources`` have Table 5's
+    layout (each cell's Sm in gf; its Sm_s sets and their weights; 'data' where a human point
+    fires the cell, 'surface' where only the smooth surface and the layout set it);
     ``selection`` the leave-one-out figures of every candidate weight; ``monotonicity`` the
-    built system and the reference on a 61 x 61 grid; ``spread`` the bootstrap spread, if asked,
+    built system and the reference on a 61 x 61 grid, and ``resolution`` both at several output
+    samplings (:func:`smds_cli.design.resolution.resolution_table`); ``spread`` the bootstrap
+    spread, if asked,
     with what was resampled (``spread_of``), its title and what a reader of it must know.
     """
 
@@ -101,6 +108,7 @@ class Design:
     label: str
     smoothing: float
     table_gf: pd.DataFrame
+    rule_words: pd.DataFrame
     rule_sources: pd.DataFrame
     fit: dict[str, float]
     cross_validation: dict[str, float]
@@ -108,6 +116,7 @@ class Design:
     methods: tuple[MethodFit, ...]
     selection: pd.DataFrame
     monotonicity: pd.DataFrame
+    resolution: pd.DataFrame
     spread: pd.DataFrame | None = None
     spread_of: SpreadOf | None = None
     spread_title: str | None = None
@@ -151,8 +160,8 @@ def _methods(result: Sweep, points: pd.DataFrame, settings: DesignSettings) -> t
     return tuple(methods), 1 if settings.tune else 0
 
 
-def _cell_tables(system: FuzzySystem, sets: DesignSets, points: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Each cell's Sm (gf) and where it came from, in Table 5's layout."""
+def _cell_tables(system: FuzzySystem, sets: DesignSets, points: pd.DataFrame) -> tuple[pd.DataFrame, ...]:
+    """Each cell's Sm (gf), its sets in words and where it came from, in Table 5's layout."""
     ft, fn = system.inputs
     values = system.evaluate(
         np.array([(x, y) for x in characteristic_points(ft) for y in characteristic_points(fn)], dtype=float)
@@ -163,9 +172,10 @@ def _cell_tables(system: FuzzySystem, sets: DesignSets, points: pd.DataFrame) ->
     columns = [t.name for t in fn.terms]
     table = pd.DataFrame(values.reshape(shape), columns=columns)
     sources = pd.DataFrame(np.where(reached, "data", "surface"), columns=columns)
-    for frame in (table, sources):
+    words = pd.DataFrame(cell_words(system), columns=columns)
+    for frame in (table, words, sources):
         frame.insert(0, label, [t.name for t in ft.terms])
-    return table, sources
+    return table, words, sources
 
 
 def monotonicity_table(systems: dict[str, FuzzySystem], resolution: int = 61) -> pd.DataFrame:
@@ -256,7 +266,7 @@ def build_fis(
     result = sweep(points, settings, _candidates(settings), _offset(progress, 0, total))
     methods, built = _methods(result, points, settings)
     chosen = methods[built]
-    table_gf, sources = _cell_tables(chosen.system, result.sets, points)
+    table_gf, words, sources = _cell_tables(chosen.system, result.sets, points)
     default = result.smoothings.index(methods[0].smoothing)
     selection = selection_table(result, points["sm_gf"].to_numpy(float), range(len(SMOOTHING_GRID)), default)
     checked = {"built": chosen.system} | ({"paper's SMDS": reference} if reference is not None else {})
@@ -272,6 +282,7 @@ def build_fis(
         chosen.label,
         chosen.smoothing,
         table_gf,
+        words,
         sources,
         chosen.fit,
         chosen.cross_validation,
@@ -279,6 +290,7 @@ def build_fis(
         methods,
         selection,
         monotonicity_table(checked),
+        resolution_table(checked),
         spread,
         spread_of,
         title,

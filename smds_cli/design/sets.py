@@ -1,6 +1,6 @@
 """What a designed SMDS is built on: its settings, the training points, the Ft_s and Fn_s
-partitions and the output grid (steps 1-3 of :mod:`smds_cli.design.build`), and the trials
-behind the points when their subjects are resampled."""
+partitions (steps 1-2 of :mod:`smds_cli.design.build`), and the trials behind the points when
+their subjects are resampled."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from smds_cli.design.monotone import GRID_POINTS, OutputGrid
+from smds_cli.design.output_sets import SYSTEM_KINDS, SystemKind
 from smds_cli.design.partitions import optimal_clusters, partition, strictly_increasing
 from smds_cli.errors import DesignError, InputDataError, check_settings
 from smds_cli.fuzzy.system import Variable
@@ -18,23 +18,24 @@ from smds_cli.trials.margins import round_half_away, slip_grip_force_gf
 from smds_cli.trials.optimum import ESTIMATORS, Estimator, OptimumOptions, estimate_optimum
 from smds_cli.trials.trial_table import TrialTable
 
-HEADROOM_BELOW = 0.2  # the output grid starts this share of the margins' spread below the smallest (>= 0)
-HEADROOM_ABOVE = 0.6  # and ends this share above the largest: room for heavier, more slippery cells
-GRID_RESOLUTION_GF = 1 / 64  # the grid step is a multiple of this, so every sample is an exact float
 FN_RESOLUTION_GF = 1.0  # Fn_s characteristic points are whole gf, as the paper's are
-MAX_SETS = 60  # Ft_s and Fn_s sets together; the layout needs one grid step per set along a diagonal
+MAX_SETS = 60  # Ft_s and Fn_s sets together: a table of at most 30 x 30 cells
+MAX_BOOTSTRAP = 100_000  # resampled designs, one linear program each (1000 take about 10 s)
 MATCH_TOLERANCE = 1e-9  # relative: a point's optimum from the trials must be the human table's to this
 
 
 @dataclass(frozen=True)
 class DesignSettings:
-    """How many sets each input gets, the grip limit, the smoothing, and the bootstrap.
+    """How many sets each input gets, the grip limit, the smoothing, the kind of system, and
+    the bootstrap.
 
-    ``smoothing`` None means chosen by leave-one-point-out; ``tune`` means the smallest
-    smoothing (the closest fit the monotone layout allows). ``bootstrap`` resamples (seeded by
-    ``seed``) measure the spread of the design's output: of the points, or, given the trials
-    behind them, of the subjects, each point's optimum taken by ``estimator`` (None: the
-    paper's lowest-14 average; it applies only to resampled subjects).
+    ``kind`` is the Mamdani form (the default) or its zero-order Sugeno form, which gives the
+    same output (:mod:`smds_cli.design.output_sets`). ``smoothing`` None means chosen by
+    leave-one-point-out; ``tune`` means the smallest smoothing (the closest fit the layout
+    allows). ``bootstrap`` resamples (seeded by ``seed``, at most MAX_BOOTSTRAP) measure the
+    spread of the design's output: of the points, or, given the trials behind them, of the
+    subjects, each point's optimum taken by ``estimator`` (None: the paper's lowest-14
+    average; it applies only to resampled subjects).
     """
 
     ft_sets: int = 5
@@ -45,6 +46,7 @@ class DesignSettings:
     bootstrap: int = 0
     seed: int = 0
     estimator: Estimator | None = None
+    kind: SystemKind = "mamdani"
 
     def __post_init__(self) -> None:
         check_settings(self, DesignError, ("grip_limit_gf",), {"ft_sets": 3, "fn_sets": 3, "bootstrap": 0, "seed": 0})
@@ -56,6 +58,13 @@ class DesignSettings:
             raise DesignError("tune and smoothing both choose the smoothing: give one of them")
         if self.ft_sets + self.fn_sets > MAX_SETS:
             raise DesignError(f"ft_sets + fn_sets must be at most {MAX_SETS}, but got {self.ft_sets + self.fn_sets}")
+        if self.bootstrap > MAX_BOOTSTRAP:
+            raise DesignError(
+                f"bootstrap must be at most {MAX_BOOTSTRAP:,} resamples (each designs a system; 1000 take "
+                f"about 10 s), but got {self.bootstrap:,}"
+            )
+        if self.kind not in SYSTEM_KINDS:
+            raise DesignError(f"kind must be one of {', '.join(SYSTEM_KINDS)}, but got {self.kind!r}")
         if self.estimator is not None and self.estimator not in ESTIMATORS:
             raise DesignError(f"estimator must be one of {', '.join(ESTIMATORS)}, but got {self.estimator!r}")
 
@@ -67,11 +76,10 @@ class DesignSettings:
 
 @dataclass(frozen=True)
 class DesignSets:
-    """The two input partitions and the output grid of a design."""
+    """The two input partitions of a design."""
 
     ft: Variable
     fn: Variable
-    grid: OutputGrid
 
 
 def training_points(human: pd.DataFrame, settings: DesignSettings) -> pd.DataFrame:
@@ -120,23 +128,13 @@ def _fn_points(slip_gf: np.ndarray, count: int, grip_limit_gf: float) -> np.ndar
     return np.r_[inner, grip_limit_gf]
 
 
-def output_grid(margins_gf: np.ndarray) -> OutputGrid:
-    """The 101-sample output grid for these margins (step 3 of :mod:`smds_cli.design.build`)."""
-    margins = np.asarray(margins_gf, dtype=float)
-    spread = max(float(np.ptp(margins)), 1.0)
-    low = max(0.0, float(margins.min()) - HEADROOM_BELOW * spread)
-    high = float(margins.max()) + HEADROOM_ABOVE * spread
-    step = np.ceil((high - low) / (GRID_POINTS - 1) / GRID_RESOLUTION_GF) * GRID_RESOLUTION_GF
-    return OutputGrid(float(np.floor(low / step) * step), float(step))
-
-
 def design_sets(points: pd.DataFrame, settings: DesignSettings) -> DesignSets:
-    """Steps 1-3: the Ft_s and Fn_s partitions and the output grid from the training points."""
+    """Steps 1-2: the Ft_s and Fn_s partitions from the training points."""
     ft_points = _ft_points(points["weight_gf"].to_numpy(float), settings.ft_sets)
     ft = partition("Ft_s", ft_points, (0.0, float(ft_points[-1])))
     fn_points = _fn_points(points["fn_gf"].to_numpy(float), settings.fn_sets, settings.grip_limit_gf)
     fn = partition("Fn_s", fn_points, (0.0, settings.grip_limit_gf))
-    return DesignSets(ft, fn, output_grid(points["sm_gf"].to_numpy(float)))
+    return DesignSets(ft, fn)
 
 
 def _check_same_points(human: pd.DataFrame, table: TrialTable) -> None:

@@ -4,14 +4,14 @@ monotone layout, pulled towards a smooth surface (step 4 of :mod:`smds_cli.desig
 1. A smooth surface through the points, Sm = a + b Ft + c Fn + d Ft Fn with b, c, d >= 0
    (least squares): it rises with both inputs, and Sm% = 100 Sm / Fn then varies with mu and W
    about as Table 4 does. It is read at every cell's characteristic points.
-2. The table v (in output grid steps) is the linear program
+2. The table v (gf) is the linear program
        minimise  mean_n |sum_c phi_nc v_c - m_n|  +  smoothing * mean_c |v_c - p_c|
-   with phi_nc cell c's share of the firing at point n (the spikes' centroid is this weighted
-   mean; :mod:`smds_cli.design.monotone`), m_n the point's margin and p_c the surface, subject
-   to the monotone layout with every inequality tightened by SLACK steps.
-3. Rounding to whole steps keeps the layout: two rounded values move apart by less than 1 and
-   a block's combination by less than 2, so a difference of at least SLACK stays at least 1 and
-   a combination of at most -SLACK stays at most 0 (both are integers).
+   with phi_nc cell c's strength at point n (the designed output is sum_c phi_nc v_c, the
+   bilinear interpolation of the table; :mod:`smds_cli.design.monotone`), m_n the point's
+   margin and p_c the surface, subject to every step along a row and down a column being at
+   least MIN_STEP_GF and every cell at least MIN_MARGIN_GF (so that the closed loop always
+   adds grip).
+3. The solution is rounded to 1e-6 gf, so the result does not hinge on an optimiser's last bits.
 """
 
 from __future__ import annotations
@@ -21,13 +21,14 @@ import pandas as pd
 from scipy import sparse
 from scipy.optimize import linprog, lsq_linear
 
-from smds_cli.design.monotone import GRID_POINTS, layout_constraints, satisfies_layout
+from smds_cli.design.monotone import is_monotone_table, monotone_constraints
 from smds_cli.design.partitions import characteristic_points
 from smds_cli.design.sets import DesignSets
 from smds_cli.errors import DesignError
 
-SLACK = 1.001  # grid steps; just over 1 so that the solver's tolerance cannot undo step 3
-DECIMALS = 6  # the program's data and solution are rounded to 1e-6 grid steps: no last-bit effects
+MIN_STEP_GF = 1.0  # each cell this much above its neighbour before it along either input
+MIN_MARGIN_GF = 1.0  # every cell adds at least this much grip
+DECIMALS = 6  # the program's data and solution are rounded to 1e-6 gf: no last-bit effects
 
 
 def _surface_features(ft_gf: np.ndarray, fn_gf: np.ndarray) -> np.ndarray:
@@ -43,10 +44,10 @@ def smooth_surface(points: pd.DataFrame) -> np.ndarray:
 
 
 def cell_strengths(sets: DesignSets, ft_gf: np.ndarray, fn_gf: np.ndarray) -> np.ndarray:
-    """(points, cells) firing strengths min(mu_i(Ft), nu_j(Fn)), cells in Table 5's order."""
+    """(points, cells) firing strengths mu_i(Ft) nu_j(Fn) (AND prod), cells in Table 5's order."""
     ft_degrees = np.array([t.membership(np.asarray(ft_gf, dtype=float)) for t in sets.ft.terms]).T
     fn_degrees = np.array([t.membership(np.asarray(fn_gf, dtype=float)) for t in sets.fn.terms]).T
-    return np.minimum(ft_degrees[:, :, None], fn_degrees[:, None, :]).reshape(len(ft_degrees), -1)
+    return (ft_degrees[:, :, None] * fn_degrees[:, None, :]).reshape(len(ft_degrees), -1)
 
 
 class TableProblem:
@@ -54,13 +55,11 @@ class TableProblem:
 
     def __init__(self, points: pd.DataFrame, sets: DesignSets):
         self.shape = (len(sets.ft.terms), len(sets.fn.terms))
-        strengths = cell_strengths(sets, points["weight_gf"], points["fn_gf"])
-        shares = strengths / strengths.sum(axis=1, keepdims=True)
-        grid = sets.grid
-        targets = np.round((points["sm_gf"].to_numpy(float) - grid.low) / grid.step, DECIMALS)
+        shares = np.round(cell_strengths(sets, points["weight_gf"], points["fn_gf"]), 12)
+        targets = np.round(points["sm_gf"].to_numpy(float), DECIMALS)
         ft_grid, fn_grid = np.meshgrid(characteristic_points(sets.ft), characteristic_points(sets.fn), indexing="ij")
         surface = _surface_features(ft_grid.ravel(), fn_grid.ravel()) @ smooth_surface(points)
-        prior = np.round(np.clip((surface - grid.low) / grid.step, 0.5, GRID_POINTS - 1.5), DECIMALS)
+        prior = np.round(np.maximum(surface, MIN_MARGIN_GF), DECIMALS)
         self._matrix, self._bound = self._constraints(shares, targets, prior)
         self._n_points = len(points)
 
@@ -68,33 +67,29 @@ class TableProblem:
         """A_ub x <= b_ub over x = (table v, point errors e, cell deviations g)."""
         n_points, n_cells = shares.shape
         identity_points, identity_cells = sparse.identity(n_points), sparse.identity(n_cells)
-        layout, lower, upper = layout_constraints(*self.shape)
-        steps, blocks = np.isfinite(lower), np.isfinite(upper)
+        steps = monotone_constraints(*self.shape)
         zeros = lambda rows, columns: sparse.csr_array((rows, columns))  # noqa: E731
         rows = [
             sparse.hstack([shares, -identity_points, zeros(n_points, n_cells)]),
             sparse.hstack([-shares, -identity_points, zeros(n_points, n_cells)]),
             sparse.hstack([identity_cells, zeros(n_cells, n_points), -identity_cells]),
             sparse.hstack([-identity_cells, zeros(n_cells, n_points), -identity_cells]),
-            sparse.hstack([-layout[steps], zeros(int(steps.sum()), n_points + n_cells)]),
-            sparse.hstack([layout[blocks], zeros(int(blocks.sum()), n_points + n_cells)]),
+            sparse.hstack([-steps, zeros(len(steps), n_points + n_cells)]),
         ]
-        bound = np.concatenate(
-            [targets, -targets, prior, -prior, np.full(int(steps.sum()), -SLACK), np.full(int(blocks.sum()), -SLACK)]
-        )
+        bound = np.concatenate([targets, -targets, prior, -prior, np.full(len(steps), -MIN_STEP_GF)])
         return sparse.vstack(rows).tocsr(), bound
 
     def solve(self, smoothing: float) -> np.ndarray:
-        """The rounded table (grid steps, Table 5's layout) for this smoothing weight."""
+        """The table (gf, Table 5's layout) for this smoothing weight."""
         n_cells = self.shape[0] * self.shape[1]
         cost = np.concatenate(
             [np.zeros(n_cells), np.full(self._n_points, 1.0 / self._n_points), np.full(n_cells, smoothing / n_cells)]
         )
-        bounds = [(0.5, GRID_POINTS - 1.5)] * n_cells + [(0.0, None)] * (self._n_points + n_cells)
+        bounds = [(MIN_MARGIN_GF, None)] * n_cells + [(0.0, None)] * (self._n_points + n_cells)
         result = linprog(cost, A_ub=self._matrix, b_ub=self._bound, bounds=bounds, method="highs")
         if result.status != 0:
             raise DesignError(f"the rule table's linear program failed: {result.message}")
-        table = np.floor(np.round(result.x[:n_cells], DECIMALS) + 0.5).astype(int).reshape(self.shape)
-        if not satisfies_layout(table):  # step 3 proves this cannot happen; checked all the same
-            raise DesignError("the rounded rule table left the monotone layout (please report this)")
+        table = np.round(result.x[:n_cells], DECIMALS).reshape(self.shape)
+        if not is_monotone_table(table):  # the program's constraints hold it; checked all the same
+            raise DesignError("the rule table left the monotone layout (please report this)")
         return table

@@ -11,8 +11,8 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.design.fit import predict_margins
-from smds_cli.design.monotone import assemble
-from smds_cli.design.sets import DesignSets, DesignSettings, design_sets, output_grid
+from smds_cli.design.output_sets import SystemKind, assemble
+from smds_cli.design.sets import DesignSets, DesignSettings, design_sets
 from smds_cli.design.table_fit import TableProblem
 from smds_cli.errors import DesignError
 from smds_cli.fuzzy.system import FuzzySystem
@@ -25,10 +25,12 @@ SPREAD_LEVELS = (0.025, 0.975)  # the spread of the bootstrap designs is their c
 Progress = Callable[[int, int], None] | None
 
 
-def design_with(points: pd.DataFrame, sets: DesignSets, smoothings: tuple[float, ...]) -> list[FuzzySystem]:
+def design_with(
+    points: pd.DataFrame, sets: DesignSets, smoothings: tuple[float, ...], kind: SystemKind = "mamdani"
+) -> list[FuzzySystem]:
     """One system per smoothing weight on the same points and sets (one linear program each)."""
     problem = TableProblem(points, sets)
-    return [assemble(sets.ft, sets.fn, problem.solve(s), sets.grid) for s in smoothings]
+    return [assemble(sets.ft, sets.fn, problem.solve(s), kind) for s in smoothings]
 
 
 @dataclass(frozen=True)
@@ -47,7 +49,7 @@ def sweep(points: pd.DataFrame, settings: DesignSettings, smoothings: tuple[floa
     """Design on all points, then without each point in turn (sets, surface and table are all
     made again), predicting the point left out."""
     sets = design_sets(points, settings)
-    systems = design_with(points, sets, smoothings)
+    systems = design_with(points, sets, smoothings, settings.kind)
     in_sample = np.array([predict_margins(system, points) for system in systems])
     left_out = np.empty_like(in_sample)
     for index in range(len(points)):
@@ -106,8 +108,9 @@ def design_spread(
     which :func:`subject_spread` measures).
 
     1. Draw ``resamples`` sets of len(points) points with replacement (seeded).
-    2. Fit the surface and the table to each (the sets stay those of the full design) and
-       evaluate the system at every original point.
+    2. Fit the surface and the table to each (the input sets stay those of the full design)
+       and evaluate the system at every original point (the Mamdani form: the Sugeno form
+       gives the same outputs).
     3. Per point: the mean, standard deviation and central 95 % of those outputs.
     """
     rng = np.random.default_rng(seed)
@@ -132,11 +135,9 @@ def subject_spread(
        a point without a margin in a resample (NaN: none of its subjects drawn) is left out of
        that resample's table.
     2. Fit the surface and the table to each resampled table, as :func:`design_spread` does
-       (the Ft_s and Fn_s sets stay those of the full design), on an output grid made from the
-       table's margins as the full design's is from its own (step 3 of
-       :mod:`smds_cli.design.build`): resampled optima pass the full design's grid (in 127 of
-       1000 lowest-14 resamples of the demo set, at its heaviest slippery points), which would
-       cut the spread off. Evaluate each system at every point.
+       (the Ft_s and Fn_s sets stay those of the full design; the output sets are made from
+       each table, as the full design's are from its own), and evaluate each system at every
+       point.
     3. Per point: the mean, standard deviation and central 95 % of those outputs.
     """
     outputs = np.full(optima_gf.shape, np.nan)
@@ -146,7 +147,7 @@ def subject_spread(
             table = points[present].reset_index(drop=True)
             margins = optima[present]
             table = table.assign(sm_gf=margins, sm_pct=safety_margin_pct(margins, table["weight_gf"], table["cof"]))
-            (system,) = design_with(table, DesignSets(sets.ft, sets.fn, output_grid(margins)), (smoothing,))
+            (system,) = design_with(table, sets, (smoothing,))
             outputs[row] = predict_margins(system, points)
         if progress is not None:
             progress(row + 1, len(optima_gf))

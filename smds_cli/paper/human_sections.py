@@ -124,8 +124,13 @@ def design(report: Report, out: Path, human: pd.DataFrame, paper: FuzzySystem) -
     report.figures["paper_smds_mean_abs_error_on_design_points_gf"] = built.paper_fit["mean_abs_error_gf"]
     for row in built.monotonicity.itertuples(index=False):
         report.figures[f"monotone_falls_{row.system.replace(' ', '_').replace(chr(39), '')}"] = int(row.falls)
+    for system, rows in built.resolution.groupby("system", sort=False):
+        name = system.replace(" ", "_").replace(chr(39), "")
+        report.figures[f"largest_move_over_output_samplings_gf_{name}"] = float(rows["largest_move_gf"].max())
+        report.figures[f"falls_at_any_output_sampling_{name}"] = int(rows["falls"].max())
     layouts = dict(design_layouts(built))
-    titles = [t for t in layouts if t.startswith(("Rule table", "Fit against", "Smoothing chosen", "Output surface"))]
+    sections = ("Rule table", "Fit against", "Smoothing chosen", "Output surface", "The output surface")
+    titles = [t for t in layouts if t.startswith(sections)]
     add_section(
         report,
         "smds build-fis on the human table, beside the paper's SMDS",

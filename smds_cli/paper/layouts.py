@@ -153,21 +153,10 @@ FIT_FIGURES = [
 
 def _sets_layouts(design: Design) -> Layouts:
     layouts = []
-    for variable in design.system.inputs:
+    for variable in design.system.inputs + design.system.outputs:
         low, high = (display(v, 1) for v in variable.range)
         title = f"{variable.name} sets, range [{low}, {high}] {variable.unit}"
         layouts.append((title, pd.DataFrame({"set": term_ranges(variable)})))
-    output = design.system.outputs[0]
-    low, high = (display(v, 1) for v in output.range)
-    step = (output.range[1] - output.range[0]) / 100
-    summary = pd.DataFrame(
-        {
-            "sets": [f"{len(output.terms)} spikes, one per rule value"],
-            "grid": [f"101 samples, step {display(step, 3)} {output.unit}"],
-            "values": [", ".join(display(t.params[1], 1) for t in output.terms)],
-        }
-    )
-    layouts.append((f"{output.name} sets, range [{low}, {high}] {output.unit}", summary))
     return layouts
 
 
@@ -178,31 +167,43 @@ def _methods_layout(design: Design) -> pd.DataFrame:
         columns[f"{method.label}, leave-one-out"] = method.cross_validation
     if design.paper_fit is not None:
         columns["paper's SMDS, in-sample"] = design.paper_fit
-    return pd.DataFrame(
+    table = pd.DataFrame(
         {
             "figure": [label(n) for n in FIT_FIGURES],
             **{name: [display(f[n], 2) for n in FIT_FIGURES] for name, f in columns.items()},
         }
     )
+    moves = design.resolution.groupby("system", sort=False)["largest_move_gf"].max()
+    shown = {f"{design.label}, in-sample": moves.get("built"), "paper's SMDS, in-sample": moves.get("paper's SMDS")}
+    row = {"figure": MOVE_FIGURE} | {
+        name: "" if shown.get(name) is None else display(shown[name], 2) for name in columns
+    }
+    return pd.concat([table, pd.DataFrame([row])], ignore_index=True)
+
+
+MOVE_FIGURE = "Largest move at 201, 1001 samples or continuous (gf)"
 
 
 def design_layouts(design: Design) -> Layouts:
-    """The sets, the rule table (Table 5 layout, in gf) and each cell's source, the fit of the
-    default, --tune and the paper's SMDS side by side, the smoothing choice, the monotonicity
-    check beside the paper's SMDS, and the bootstrap spread when there is one."""
+    """The sets, the rule table (Table 5 layout, in gf and in words) and each cell's source, the
+    fit of the default, --tune and the paper's SMDS side by side, the smoothing choice, the
+    monotonicity check and how the output moves with its sampling beside the paper's SMDS, and
+    the bootstrap spread when there is one."""
     rules = design.table_gf.copy()
     rules[rules.columns[1:]] = rules[rules.columns[1:]].map(lambda v: display(v, 1))
     weights = ", ".join(f"{m.label} {display(m.smoothing, 2)}" for m in design.methods)
     selection = displayed(design.selection, {c: 2 for c in design.selection.columns})
     layouts = _sets_layouts(design) + [
-        ("Rule table: Sm_s (gf) of each rule (Table 5 layout)", rules),
-        ("Where each rule came from (data: a human point fires it)", design.rule_sources),
+        ("Rule table: Sm_s (gf) of each cell (Table 5 layout)", rules),
+        ("Rule table in words: each cell's Sm_s set, or its two sets and their rule weights", design.rule_words),
+        ("Where each cell came from (data: a human point fires it)", design.rule_sources),
         (
             f"Fit against the human points (SMDS - human); built: {design.label}; smoothing: {weights}",
             _methods_layout(design),
         ),
         ("Smoothing chosen by leave-one-point-out (within one standard error of the best, closest fit)", selection),
         ("Output surface on a 61 x 61 grid: falls as Ft_s or Fn_s grows", _monotonicity_layout(design)),
+        (RESOLUTION_TITLE, _resolution_layout(design)),
     ]
     if design.spread is not None:
         layouts.append(
@@ -217,7 +218,20 @@ def design_layouts(design: Design) -> Layouts:
     return layouts
 
 
+RESOLUTION_TITLE = (
+    "The output surface (61 x 61 grid) at other output samplings: largest move from the system's own "
+    "(MATLAB's 101 samples), and its falls"
+)
+
+
 def _monotonicity_layout(design: Design) -> pd.DataFrame:
     table = design.monotonicity.copy()
     table["monotone"] = table["monotone"].map(lambda v: "yes" if v else "no")
     return displayed(table, {"largest_fall_gf": 2})
+
+
+def _resolution_layout(design: Design) -> pd.DataFrame:
+    table = design.resolution.copy()
+    table["monotone"] = table["monotone"].map(lambda v: "yes" if v else "no")
+    shown = displayed(table, {"largest_move_gf": 2, "largest_fall_gf": 2})
+    return shown.rename(columns={"output_samples": "Output samples", "largest_move_gf": "Largest move (gf)"})

@@ -48,7 +48,8 @@ def test_build_fis_end_to_end_from_the_demo_analysis(run, tmp_path, demo_analysi
     result = run("build-fis", demo_analysis / "optimum.csv", "--out", system)
     assert result.exit_code == 0, result.output
     assert system.exists() and (tmp_path / "built.fis").exists()
-    for title in ("Rule table", "Where each rule came from", "leave-one-out", "paper's SMDS", "Output surface"):
+    titles = ("Rule table", "Rule table in words", "Where each cell came from", "leave-one-out", "paper's SMDS")
+    for title in titles + ("Output surface", "at other output samplings", "Largest move at 201, 1001 samples"):
         assert title in result.stdout
     compared = run("compare", "--human", demo_analysis / "optimum.csv", "--fis", system)
     assert compared.exit_code == 0, compared.output
@@ -66,6 +67,17 @@ def test_build_fis_json_reports_both_methods_and_monotonicity(run, tmp_path):
     assert [m["label"] for m in data["methods"]] == ["default", "--tune"]
     assert data["fit"]["mean_abs_error_gf"] <= data["paper_fit"]["mean_abs_error_gf"]
     assert [row["monotone"] for row in data["monotonicity"]] == [True, False]
+    built = [row for row in data["resolution"] if row["system"] == "built"]
+    assert [row["output_samples"] for row in built] == ["101 points", "201 points", "1001 points", "continuous"]
+    assert all(row["largest_move_gf"] < 1.0 and row["monotone"] for row in built)
+
+
+def test_build_fis_type_sugeno_writes_the_sugeno_form(run, tmp_path):
+    result = run("build-fis", PAPER_TABLE, "--out", tmp_path / "s.json", "--type", "sugeno", "--format", "json")
+    assert result.exit_code == 0, result.output
+    text = (tmp_path / "s.fis").read_text()
+    assert "Type='sugeno'" in text and "DefuzzMethod='wtaver'" in text and "'constant'" in text
+    assert json.loads(result.stdout)["resolution"][0]["output_samples"] == "none (Sugeno)"
 
 
 def test_bootstrap_spread_is_shown(run, tmp_path):
@@ -128,6 +140,7 @@ def test_trials_that_do_not_match_give_one_line(run, tmp_path, demo_analysis):
         (["--tune", "--smoothing", "2"], "give one of them"),
         (["--smoothing", "-1"], "smoothing must be a positive number"),
         (["--fn-sets", "2"], "fn_sets must be at least 3"),
+        (["--bootstrap", "1000000000"], "bootstrap must be at most 100,000 resamples"),
         (["--trials", "absent.csv"], "--trials needs --bootstrap N"),
         (["--bootstrap", "5", "--estimator", "quantile"], "--estimator needs --trials"),
         (["--bootstrap", "5", "--trials", "absent.csv", "--out", "a.fis"], "--out a.fis: expected a .json file name"),

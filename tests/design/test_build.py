@@ -1,7 +1,10 @@
-"""Designing an SMDS from human margins: the paper's Ft_s sets, the default beating the paper's
-SMDS without overfitting, monotone surfaces on random human tables, the closed loop, the
+"""Designing an SMDS from human margins: the paper's Ft_s sets and seven Sm_s sets, the default
+beating the paper's SMDS without overfitting, an output that does not depend on its sampling,
+monotone surfaces on random and demo human tables, the Sugeno form, the closed loop, the
 bootstrap spread of the points and of the subjects, determinism, bad tables and trial tables,
 and the output files."""
+
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -13,8 +16,9 @@ from smds_cli.control.closed_loop import GraspSettings, grasp_summary, simulate_
 from smds_cli.datasets import dataset_path
 from smds_cli.design.build import build_fis, check_output_paths, write_system_files
 from smds_cli.design.fit import error_figures, predict_margins
-from smds_cli.design.monotone import surface_monotonicity
-from smds_cli.design.sets import DesignSettings, design_sets, training_points
+from smds_cli.design.monotone import falls_of, input_grid, surface_monotonicity
+from smds_cli.design.resolution import continuous_centroid, with_points
+from smds_cli.design.sets import MAX_BOOTSTRAP, DesignSettings, design_sets, training_points
 from smds_cli.design.validation import design_spread, design_with
 from smds_cli.errors import DesignError, InputDataError, OutputError
 from smds_cli.fuzzy.loading import load_fis
@@ -24,6 +28,13 @@ from smds_cli.trials.margins import lower_quantile, safety_margin_pct
 from smds_cli.trials.trial_table import validate_trial_table
 
 PAPER_SMDS_MAE_GF = 5.449  # the paper's SMDS on its 15 human points (Tables 3 and 9), MATLAB-exact
+DEMO_TABLES = {
+    # smds analyze datasets/demo (lowest-14 optima, as smds reproduce writes them) and
+    # smds analyze datasets/demo --estimator quantile: two more human tables to design from.
+    "demo lowest14": "reports/paper/analysis/optimum.csv",
+    "demo quantile": "tests/data/design/demo_quantile_optimum.csv",
+}
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
@@ -68,14 +79,59 @@ def test_monotone_on_61_by_61_and_the_papers_smds_is_not(built):
     assert rows.loc["paper's SMDS", "falls"] > 0 and not rows.loc["paper's SMDS", "monotone"]
 
 
-def test_every_rule_and_no_input_unfired(built):
-    assert len(built.system.rules) == 35 and set(built.rule_sources.iloc[:, 1:].to_numpy().ravel()) <= {
-        "data",
-        "surface",
-    }
+def test_every_cell_and_no_input_unfired(built):
+    # Each of the 35 cells is one rule, or two sharing its value between neighbouring sets.
+    cells = [rule.antecedent for rule in built.system.rules]
+    assert set(cells) == {(i, j) for i in range(1, 6) for j in range(1, 8)}
+    assert all(1 <= cells.count(cell) <= 2 for cell in set(cells))
+    assert set(built.rule_sources.iloc[:, 1:].to_numpy().ravel()) <= {"data", "surface"}
     rng = np.random.default_rng(1)
     inputs = np.column_stack([rng.uniform(0, 900, 20000), rng.uniform(0, 2800, 20000)])
     assert not built.system.evaluate_detailed(inputs).no_rule_fired.any()
+
+
+def test_the_output_sets_are_the_papers_seven_and_wide(built):
+    output = built.system.outputs[0]
+    low, high = output.range
+    assert [t.name for t in output.terms] == ["VVL", "VL", "L", "N", "M", "MM", "TMM"]
+    assert all((t.params[2] - t.params[0]) / (high - low) >= 0.02 for t in output.terms)
+
+
+def test_the_output_does_not_depend_on_its_sampling(built):
+    # Issue 20: on the 61 x 61 grid, 101, 201 and 1001 output samples and the continuous
+    # centroid (each computed by the engine or smds_cli.design.resolution, whose truth is
+    # tests/design/test_resolution.py) agree within 1 gf and none falls by more than 1e-6 gf.
+    system = built.system
+    _, cases = input_grid(system, 61)
+    surfaces = [with_points(system, n).evaluate(cases)[:, 0] for n in (101, 201, 1001)]
+    surfaces.append(continuous_centroid(system, cases))
+    for surface in surfaces:
+        assert np.abs(surface - surfaces[0]).max() < 1.0
+        found = falls_of(system, surface, 61)
+        assert found.largest_fall_gf <= 1e-6 and found.n_falls == 0
+    rows = built.resolution[built.resolution["system"] == "built"]
+    assert rows["output_samples"].tolist() == ["101 points", "201 points", "1001 points", "continuous"]
+    assert (rows["largest_move_gf"] < 1.0).all() and rows["monotone"].all()
+
+
+def test_the_sugeno_form_gives_the_same_outputs(human, built):
+    sugeno = build_fis(human, DesignSettings(kind="sugeno"))
+    assert (sugeno.system.type, sugeno.system.defuzzification, sugeno.system.and_method) == ("sugeno", "wtaver", "prod")
+    assert [r.antecedent for r in sugeno.system.rules] == [r.antecedent for r in built.system.rules]
+    _, cases = input_grid(built.system, 61)
+    np.testing.assert_allclose(sugeno.system.evaluate(cases), built.system.evaluate(cases), rtol=0, atol=1e-9)
+    assert sugeno.resolution["output_samples"].tolist()[0] == "none (Sugeno)"
+
+
+@pytest.mark.parametrize("table", list(DEMO_TABLES), ids=list(DEMO_TABLES))
+def test_designs_from_the_demo_tables_hold_too(table):
+    design = build_fis(read_human_table(ROOT / DEMO_TABLES[table]))
+    assert design.monotonicity["monotone"].all()
+    rows = design.resolution
+    assert (rows["largest_move_gf"] < 1.0).all() and rows["monotone"].all()
+    assert design.cross_validation["mean_abs_error_gf"] < 15.0  # 8.72 and 11.99 gf when written
+    series = simulate_grasp(design.system, np.round(np.arange(0.05, 1.0001, 0.05), 2), GraspSettings(max_steps=200))
+    assert set(grasp_summary(series, GraspSettings(max_steps=200))["stopped_by"]) <= {"grip limit", "weight limit"}
 
 
 @pytest.mark.parametrize("method", [0, 1], ids=["default", "tuned"])
@@ -104,6 +160,7 @@ def test_random_monotone_human_tables_give_monotone_surfaces(margins, smoothing)
     points = training_points(monotone_table(margins), DesignSettings())
     (system,) = design_with(points, design_sets(points, DesignSettings()), (smoothing,))
     assert surface_monotonicity(system, 61).n_falls == 0
+    assert surface_monotonicity(with_points(system, 1001), 61).n_falls == 0
 
 
 @settings(max_examples=8)
@@ -136,6 +193,12 @@ def test_bad_tables_say_what_would_do(human):
         build_fis(human[human["weight_gf"] == 300])
     with pytest.raises(DesignError, match="give one of them"):
         DesignSettings(tune=True, smoothing=2.0)
+    with pytest.raises(
+        DesignError, match=f"bootstrap must be at most {MAX_BOOTSTRAP:,} resamples .* got 1,000,000,000"
+    ):
+        DesignSettings(bootstrap=1_000_000_000)
+    with pytest.raises(DesignError, match="kind must be one of mamdani, sugeno"):
+        DesignSettings(kind="tsk")
 
 
 def test_output_files_are_written_both_or_neither(tmp_path, paper_system):

@@ -1,92 +1,142 @@
-"""The monotone layout: its inequalities, the spikes on the output grid, the theorem checked on
-dense grids by the engine, the counterexample without balance, and the monotonicity measure."""
+"""The monotone layout: its constraints, the sampled triangle's area and moment (step 2 of the
+proof), the output as the bilinear interpolation of the table at every sampling (truth: scipy's
+interpolator on the table), monotone tables giving monotone surfaces, why clipped sets are not
+used, and the monotonicity measure on the paper's SMDS (README's figures)."""
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.interpolate import RegularGridInterpolator
 
-from smds_cli.design.monotone import (
-    OutputGrid,
-    assemble,
-    layout_constraints,
-    satisfies_layout,
-    spike_output,
-    surface_monotonicity,
-)
-from smds_cli.design.partitions import partition
+from smds_cli.design.monotone import falls_of, input_grid, is_monotone_table, monotone_constraints, surface_monotonicity
+from smds_cli.design.output_sets import assemble
+from smds_cli.design.partitions import characteristic_points, partition
+from smds_cli.design.resolution import continuous_centroid, with_points
+from smds_cli.fuzzy.system import FuzzySystem, Rule, Term, Variable
 
-
-def two_by_two(table, step=1.0):
-    ft = partition("Ft_s", np.array([0.0, 1.0]), (0.0, 1.0))
-    fn = partition("Fn_s", np.array([0.0, 1.0]), (0.0, 1.0))
-    return assemble(ft, fn, np.array(table), OutputGrid(0.0, step))
+SAMPLINGS = (101, 201, 1001)
 
 
-def test_layout_inequalities_by_hand():
-    # Strictly increasing, and in the block A=0, B=1, C=1, D=2: 2B=2 <= C+D=3, A+B=1 <= 2C=2, ...
-    assert satisfies_layout(np.array([[0, 1], [1, 2]]))
-    assert not satisfies_layout(np.array([[0, 0], [0, 1]]))  # equal neighbours
-    assert not satisfies_layout(np.array([[0, 10], [1, 11]]))  # A + B = 10 > 2C = 2
-    assert not satisfies_layout(np.array([[0, 1], [10, 11]]))  # A + C = 10 > 2B = 2
-    matrix, lower, upper = layout_constraints(2, 3)
-    # 2 x 3 table: 2 x 2 steps along rows, 3 down columns, 4 inequalities in each of 2 blocks
-    assert matrix.shape == (2 * 2 + 3 + 4 * 2, 6)
-    assert (np.isfinite(lower).sum(), np.isfinite(upper).sum()) == (7, 8)
+def test_monotone_constraints_by_hand():
+    # A 2 x 3 table: 2 x 2 steps along the rows, 3 down the columns.
+    matrix = monotone_constraints(2, 3)
+    assert matrix.shape == (2 * 2 + 3, 6)
+    assert is_monotone_table(np.array([[0, 1, 1], [2, 3, 4]]))
+    assert not is_monotone_table(np.array([[0, 1, 1], [2, 3, 4]]), step=1.0)  # 1 -> 1 is flat
+    assert not is_monotone_table(np.array([[0, 2], [1, 1]]))  # 2 above 1 down the second column
 
 
-def test_spikes_hold_one_sample_each():
-    grid = OutputGrid(10.0, 2.5)
-    table = np.array([[3, 7], [5, 12]])
-    variable, cells = spike_output(table, grid)
-    samples = 10.0 + 2.5 * np.arange(101)  # MATLAB's 101 output samples
-    for term in variable.terms:
-        degrees = term.membership(samples)
-        assert np.count_nonzero(degrees) == 1 and degrees.max() == 1.0
-    assert [variable.terms[k].params[1] for k in cells.ravel()] == [17.5, 27.5, 22.5, 40.0]
-    assert len({t.name for t in variable.terms}) == 4 and variable.range == (10.0, 260.0)
+@settings(max_examples=200)
+@given(st.integers(1, 40), st.floats(0.0, 1.0, exclude_max=True), st.floats(-50, 50))
+def test_a_sampled_triangle_has_the_area_and_moment_of_its_width(m, offset, centre):
+    # Step 2 of the proof in smds_cli.design.monotone, by brute force: a triangle of half-width
+    # m samples, the samples at any offset, sums to m with its moment c m (closed form).
+    spacing = 0.5
+    x = centre + spacing * (np.arange(-m - 2, m + 3) - offset)
+    degrees = np.clip(1 - np.abs(x - centre) / (m * spacing), 0, None)
+    assert degrees.sum() == pytest.approx(m, rel=1e-12)
+    assert (x * degrees).sum() == pytest.approx(centre * m, rel=1e-9, abs=1e-9)
 
 
-def test_without_balance_the_surface_falls():
-    # By hand (module docstring): A=0, B=10, C=1, D=11, Fn_s at s = 0.1 past its first point;
-    # for t in [0.9, 1] the centroid is (10 (1-t) + 2) / (2 (1-t) + 1): 2.5 at t = 0.9, 2 at t = 1.
-    system = two_by_two([[0, 10], [1, 11]])
-    t = np.array([0.9, 1.0])
-    outputs = system.evaluate(np.column_stack([t, np.full(2, 0.1)]))[:, 0]
-    assert outputs == pytest.approx([2.5, 2.0])
-    assert not surface_monotonicity(system, 61).monotone
+def test_a_half_width_off_the_samples_has_another_area():
+    # Why the half-width is a whole number of steps: 2.5 steps at offset 0 sums to
+    # 1 + 2 (0.6 + 0.2) = 2.6, not 2.5 (by hand).
+    x = np.arange(-3, 4, dtype=float)
+    assert np.clip(1 - np.abs(x) / 2.5, 0, None).sum() == pytest.approx(2.6)
 
 
 @st.composite
-def balanced_systems(draw):
-    """Additive tables whose steps all lie in [k, 1.5 k] are balanced (each block difference
-    is at most 0.5 k, each step at least k), on random Ruspini partitions."""
-    rows, columns, k = draw(st.integers(2, 5)), draw(st.integers(2, 7)), draw(st.integers(1, 4))
-    steps = st.integers(k, int(1.5 * k))
-    down = np.r_[0, np.cumsum(draw(st.lists(steps, min_size=rows - 1, max_size=rows - 1)))]
-    across = np.r_[0, np.cumsum(draw(st.lists(steps, min_size=columns - 1, max_size=columns - 1)))]
+def monotone_designs(draw):
+    """A random non-decreasing table (gf) on random Ruspini partitions, and the system."""
+    rows, columns = draw(st.integers(2, 5)), draw(st.integers(2, 7))
+    down = np.cumsum(draw(st.lists(st.floats(0, 80), min_size=rows, max_size=rows)))
+    across = np.cumsum(draw(st.lists(st.floats(0, 80), min_size=columns, max_size=columns)))
+    bumps = np.array(draw(st.lists(st.floats(0, 30), min_size=rows * columns, max_size=rows * columns)))
+    table = (
+        1
+        + down[:, None]
+        + across[None, :]
+        + np.maximum.accumulate(np.maximum.accumulate(bumps.reshape(rows, columns), axis=0), axis=1)
+    )
     ft_points = np.cumsum(draw(st.lists(st.floats(1, 250), min_size=rows, max_size=rows)))
     fn_points = np.cumsum(draw(st.lists(st.floats(1, 500), min_size=columns, max_size=columns)))
-    table = 1 + down[:, None] + across[None, :]
-    ft = partition("Ft_s", ft_points, (0.0, 1000.0))
-    fn = partition("Fn_s", fn_points, (0.0, 3000.0))
-    return table, assemble(ft, fn, table, OutputGrid(0.0, 2.5))
+    ft = partition("Ft_s", ft_points, (0.0, float(ft_points[-1]) + 50))
+    fn = partition("Fn_s", fn_points, (0.0, float(fn_points[-1]) + 100))
+    return table, ft, fn
 
 
-@settings(max_examples=60)
-@given(balanced_systems())
-def test_balanced_tables_give_monotone_surfaces(case):
-    # The theorem of smds_cli.design.monotone, checked by the engine on a dense grid.
-    table, system = case
-    assert satisfies_layout(table)
-    assert surface_monotonicity(system, 121).n_falls == 0
+def bilinear(table, ft, fn, cases):
+    """The table interpolated bilinearly on the characteristic points, constant beyond them:
+    scipy's interpolator, independent of the fuzzy engine."""
+    grid = (characteristic_points(ft), characteristic_points(fn))
+    clipped = np.column_stack([np.clip(cases[:, i], g[0], g[-1]) for i, g in enumerate(grid)])
+    return RegularGridInterpolator(grid, table)(clipped)
+
+
+@settings(max_examples=25)
+@given(monotone_designs())
+def test_the_output_is_the_tables_bilinear_interpolation_at_every_sampling(case):
+    table, ft, fn = case
+    mamdani, sugeno = assemble(ft, fn, table), assemble(ft, fn, table, "sugeno")
+    _, cases = input_grid(mamdani, 31)
+    # The rules' weights share each cell between two sets in hundredths of their gap: the
+    # values the system holds are the table rounded so (at most half a hundredth of a gap).
+    gap = mamdani.outputs[0].terms[1].params[1] - mamdani.outputs[0].terms[0].params[1]
+    expected = bilinear(table, ft, fn, cases)
+    for outputs in [with_points(mamdani, n).evaluate(cases)[:, 0] for n in SAMPLINGS] + [
+        continuous_centroid(mamdani, cases),
+        sugeno.evaluate(cases)[:, 0],
+    ]:
+        assert np.abs(outputs - expected).max() <= gap * 0.005 + 1e-9
+
+
+@settings(max_examples=20)
+@given(monotone_designs())
+def test_monotone_tables_give_monotone_surfaces_at_every_sampling(case):
+    # The theorem of smds_cli.design.monotone, checked by the engine on a 61 x 61 grid at each
+    # sampling and with the continuous centroid.
+    table, ft, fn = case
+    system = assemble(ft, fn, table)
+    _, cases = input_grid(system, 61)
+    for n in SAMPLINGS:
+        assert surface_monotonicity(with_points(system, n), 61).n_falls == 0
+    assert falls_of(system, continuous_centroid(system, cases), 61).n_falls == 0
+
+
+def test_a_falling_table_gives_a_falling_surface():
+    # Down the first column the table falls from 50 to 10 gf: the surface falls along Ft_s.
+    ft = partition("Ft_s", np.array([0.0, 100.0]), (0.0, 100.0))
+    fn = partition("Fn_s", np.array([0.0, 100.0]), (0.0, 100.0))
+    found = surface_monotonicity(assemble(ft, fn, np.array([[50.0, 60.0], [10.0, 70.0]])), 11)
+    assert not found.monotone and found.where[2] == "Ft_s"
+
+
+def test_clipped_sets_move_with_the_sampling():
+    # The same two equal triangles (half-width 10) with min implication and max aggregation
+    # (the paper's methods): one rule fires fully, the other at 0.25. By hand: continuously, a
+    # has area 10 and b clipped at 0.25 has 10 * 0.25 * (2 - 0.25) = 4.375, so the centroid is
+    # (10 * 10 + 4.375 * 30) / 14.375 = 16.0870; on 61 samples (step 1) b's samples sum to
+    # 15 * 0.25 + 2 * 0.2 + 2 * 0.1 = 4.35, giving (100 + 4.35 * 30) / 14.35 = 16.0627. Scaled
+    # and summed (the designed layout) it is the weighted mean (10 + 0.25 * 30) / 1.25 = 14 at
+    # every sampling and continuously.
+    x = Variable("x", (0.0, 1.0), (Term("one", "trapmf", (0.0, 0.0, 1.0, 1.0)),))
+    y = Variable("y", (-10.0, 50.0), (Term("a", "trimf", (0.0, 10.0, 20.0)), Term("b", "trimf", (20.0, 30.0, 40.0))))
+    rules = (Rule((1,), (1,)), Rule((1,), (2,), 0.25))
+    clipped = FuzzySystem("clipped", "mamdani", (x,), (y,), rules, points=61)
+    scaled = FuzzySystem("scaled", "mamdani", (x,), (y,), rules, implication="prod", aggregation="sum")
+    case = np.array([[0.5]])
+    assert clipped.evaluate(case)[0, 0] == pytest.approx(230.5 / 14.35, abs=1e-12)
+    assert continuous_centroid(clipped, case)[0] == pytest.approx(231.25 / 14.375, abs=1e-12)
+    for n in (61, 121, 1201):
+        assert with_points(scaled, n).evaluate(case)[0, 0] == pytest.approx(14.0, abs=1e-12)
+    assert continuous_centroid(scaled, case)[0] == pytest.approx(14.0, abs=1e-12)
 
 
 def test_the_papers_smds_is_not_monotone(paper_system):
+    # README (build-fis): on the 61 x 61 grid 896 of the 7,320 neighbouring steps fall, by up
+    # to 3.07 gf, the largest as Fn_s rises from Ft_s 660, Fn_s 2567.
     found = surface_monotonicity(paper_system, 61)
-    # Counted here independently of surface_monotonicity, on the same 61 x 61 grid.
-    x, y = np.meshgrid(np.linspace(0, 900, 61), np.linspace(0, 2800, 61), indexing="ij")
-    z = paper_system.evaluate(np.column_stack([x.ravel(), y.ravel()]))[:, 0].reshape(61, 61)
-    falls = (np.diff(z, axis=0) < -1e-9).sum() + (np.diff(z, axis=1) < -1e-9).sum()
-    assert found.n_steps == 2 * 60 * 61 and found.n_falls == falls > 0
-    assert found.largest_fall_gf == pytest.approx(-min(np.diff(z, axis=0).min(), np.diff(z, axis=1).min()))
+    assert (found.n_steps, found.n_falls) == (7320, 896)
+    assert round(found.largest_fall_gf, 2) == 3.07
+    assert found.where[2] == "Fn_s" and (round(found.where[0]), round(found.where[1])) == (660, 2567)

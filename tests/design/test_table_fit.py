@@ -1,5 +1,6 @@
-"""The rule table's linear program: it recovers a planted table, its rounding keeps the layout
-for any data, and the smooth surface recovers a planted bilinear surface."""
+"""The rule table's linear program: it recovers a planted table, keeps any data's table inside
+the layout (non-decreasing by at least MIN_STEP_GF, every cell at least MIN_MARGIN_GF), and the
+smooth surface recovers a planted bilinear surface."""
 
 import numpy as np
 import pandas as pd
@@ -7,16 +8,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from smds_cli.design.monotone import OutputGrid, satisfies_layout
+from smds_cli.design.monotone import is_monotone_table
 from smds_cli.design.partitions import partition
 from smds_cli.design.sets import DesignSets
-from smds_cli.design.table_fit import TableProblem, smooth_surface
+from smds_cli.design.table_fit import MIN_MARGIN_GF, MIN_STEP_GF, TableProblem, cell_strengths, smooth_surface
 
 FT_POINTS = np.array([100.0, 300.0, 500.0])
 FN_POINTS = np.array([200.0, 600.0, 1200.0, 2800.0])
-SETS = DesignSets(
-    partition("Ft_s", FT_POINTS, (0.0, 500.0)), partition("Fn_s", FN_POINTS, (0.0, 2800.0)), OutputGrid(0.0, 2.0)
-)
+SETS = DesignSets(partition("Ft_s", FT_POINTS, (0.0, 500.0)), partition("Fn_s", FN_POINTS, (0.0, 2800.0)))
 
 
 def points_at_cells(margins: np.ndarray) -> pd.DataFrame:
@@ -25,19 +24,25 @@ def points_at_cells(margins: np.ndarray) -> pd.DataFrame:
     return pd.DataFrame({"weight_gf": ft.ravel(), "fn_gf": fn.ravel(), "sm_gf": np.ravel(margins)})
 
 
-def test_a_planted_balanced_table_comes_back():
-    # Truth: a table that satisfies the layout (steps 4-6 steps), its values as the margins.
-    planted = np.array([[1, 6, 11, 16], [6, 11, 16, 21], [11, 17, 22, 27]])
-    assert satisfies_layout(planted)
-    table = TableProblem(points_at_cells(2.0 * planted), SETS).solve(0.01)
+def test_a_planted_monotone_table_comes_back():
+    # Truth: a table whose steps are all at least 1 gf, its values as the margins at the cells.
+    planted = np.array([[2.0, 12.5, 22.0, 31.0], [12.0, 22.5, 32.0, 41.0], [22.0, 34.0, 44.0, 54.25]])
+    table = TableProblem(points_at_cells(planted), SETS).solve(0.01)
     assert table.tolist() == planted.tolist()
+
+
+def test_strengths_are_products_that_sum_to_one():
+    # AND prod on Ruspini sets: at Ft 200 (half L-half M of [100, 300]) and Fn 400 (half of
+    # [200, 600]) the four cells fire 0.25 each (by hand).
+    strengths = cell_strengths(SETS, np.array([200.0]), np.array([400.0])).reshape(3, 4)
+    assert strengths[:2, :2].tolist() == [[0.25, 0.25], [0.25, 0.25]] and strengths.sum() == 1.0
 
 
 @settings(max_examples=25)
 @given(st.lists(st.floats(0.0, 150.0), min_size=12, max_size=12), st.sampled_from([0.1, 1.0, 8.0]))
 def test_any_margins_give_a_table_in_the_layout(margins, smoothing):
     table = TableProblem(points_at_cells(np.array(margins)), SETS).solve(smoothing)
-    assert satisfies_layout(table) and table.min() >= 1 and table.max() <= 100
+    assert is_monotone_table(table, MIN_STEP_GF - 1e-6) and table.min() >= MIN_MARGIN_GF - 1e-6
 
 
 def test_the_smooth_surface_recovers_a_bilinear_surface():

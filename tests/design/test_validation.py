@@ -6,7 +6,7 @@ import pytest
 
 from smds_cli.datasets import dataset_path
 from smds_cli.design.fit import predict_margins
-from smds_cli.design.sets import DesignSets, DesignSettings, design_sets, output_grid, training_points
+from smds_cli.design.sets import DesignSettings, design_sets, training_points
 from smds_cli.design.validation import Sweep, choose_smoothing, design_with, selection_table, subject_spread
 from smds_cli.trials.human_table import read_human_table
 
@@ -41,8 +41,8 @@ def test_ties_in_fit_go_to_the_smoother_weight():
 def test_the_subject_spread_leaves_out_missing_margins():
     # Three resampled tables of the paper's 15 points: the table itself, the table 10 gf higher
     # everywhere but at its first point (no margin there), and no margin anywhere (no design).
-    # Truth: the design of the table itself and that of the 14 raised points on an output grid
-    # of their own, each evaluated at all 15 points.
+    # Truth: the design of the table itself and that of the 14 raised points (output sets of
+    # their own), each evaluated at all 15 points.
     points = training_points(read_human_table(dataset_path("paper", "human_optimum.csv")), DesignSettings())
     sets = design_sets(points, DesignSettings())
     raised = points["sm_gf"].to_numpy(float) + 10.0
@@ -51,7 +51,7 @@ def test_the_subject_spread_leaves_out_missing_margins():
     spread = subject_spread(points, optima, sets, 1.0, None)
     (own,) = design_with(points, sets, (1.0,))
     fourteen = points.iloc[1:].assign(sm_gf=raised[1:]).reset_index(drop=True)
-    (other,) = design_with(fourteen, DesignSets(sets.ft, sets.fn, output_grid(raised[1:])), (1.0,))
+    (other,) = design_with(fourteen, sets, (1.0,))
     outputs = np.vstack([predict_margins(own, points), predict_margins(other, points)])
     assert (spread["resamples"] == 2).all()
     assert spread["mean_sm_gf"].to_numpy() == pytest.approx(outputs.mean(axis=0))
