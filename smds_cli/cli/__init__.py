@@ -26,6 +26,7 @@ COMMANDS = [
     (fis_app, "show", fis.fis_show, "Print a system's methods, terms and rules."),
     (fis_app, "convert", fis.fis_convert, "Convert between smds JSON and MATLAB .fis."),
     (fis_app, "eval", fis.fis_eval, "Evaluate a system on a CSV of inputs, as evalfis."),
+    (fis_app, "export", fis.fis_export, "Write a system as dependency-free C99, or a lookup table."),
 ]
 for group, name, function, summary in COMMANDS:
     group.command(name, cls=Command, short_help=summary)(function)

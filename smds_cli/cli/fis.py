@@ -1,4 +1,5 @@
-"""``smds fis show|convert|eval``: fuzzy system files shown, converted and evaluated."""
+"""``smds fis show|convert|eval|export``: fuzzy system files shown, converted, evaluated and
+exported to C."""
 
 from __future__ import annotations
 
@@ -8,15 +9,17 @@ from typing import Annotated
 import typer
 
 from smds_cli.cli.app import FormatOption, OutOption, handle_errors
-from smds_cli.cli.console import OutputFormat, choices, consoles, emit
+from smds_cli.cli.console import OutputFormat, choices, consoles, emit, progress_bar
 from smds_cli.cli.console import inputs as console_inputs
 from smds_cli.fuzzy.describe import rule_grid, rules_table, summary_lines, variables_table
+from smds_cli.fuzzy.export import ExportKind, export_system
 from smds_cli.fuzzy.input_checks import OutOfRangePolicy
 from smds_cli.fuzzy.loading import load_fis, save_fis
 from smds_cli.fuzzy.table_eval import evaluate_table
 from smds_cli.output.tables import displayed
 
 OutOfRange = choices("OutOfRange", OutOfRangePolicy)
+ExportChoice = choices("ExportChoice", ExportKind)
 
 
 @handle_errors
@@ -77,3 +80,56 @@ def fis_eval(
     result = evaluate_table(load_fis(system_file), inputs, out_of_range.value)
     layouts = [("Outputs", displayed(result, {c: 3 for c in result.columns}))]
     emit(result, layouts, fmt, out, console_inputs(system_file, inputs))
+
+
+@handle_errors
+def fis_export(
+    system_file: Annotated[str, typer.Argument(metavar="SYSTEM", help="A preset name (paper) or a .json/.fis file.")],
+    to: Annotated[
+        ExportChoice,
+        typer.Option(
+            "--to",
+            help="c: the engine's computation itself (MATLAB's evalfis); lut: a lookup table with "
+            "bilinear interpolation, its grid chosen for --max-error.",
+        ),
+    ] = ExportChoice.c,
+    out: Annotated[Path, typer.Option("--out", "-o", help="The .c file to write; the .h is written beside it.")] = Path(
+        "smds_system.c"
+    ),
+    single: Annotated[
+        bool, typer.Option("--float", help="float instead of double (for microcontrollers without a double FPU).")
+    ] = False,
+    max_error: Annotated[
+        float | None,
+        typer.Option(
+            help="--to lut: the largest error allowed, in each output's unit (default: 0.5 % of each output's range)."
+        ),
+    ] = None,
+) -> None:
+    """Write a fuzzy system as dependency-free C99 (<math.h> only, no allocation): a .c and a .h.
+
+    Example: smds fis export smds.json --to c --out smds_system.c
+
+    Example: smds fis export paper --to lut --max-error 1 --out smds_lut.c
+    """
+    if max_error is not None and to is not ExportChoice.lut:
+        raise typer.BadParameter("applies to --to lut, not --to c", param_hint="--max-error")
+    system = load_fis(system_file)
+    real = "float" if single else "double"
+    if to is ExportChoice.lut:
+        with progress_bar("choosing the lookup table's grid (refinements)") as update:
+            done = export_system(system, out, "lut", real, max_error, console_inputs(system_file), update)
+    else:
+        done = export_system(system, out, "c", real, None, console_inputs(system_file))
+    for path in done.paths:
+        consoles.err.print(f"wrote {path}", markup=False)
+    if done.table is not None:
+        table = done.table
+        nodes = " x ".join(str(a.size) for a in table.axes)
+        for variable, bound, measured in zip(system.outputs, table.bound, table.measured):
+            consoles.out.print(
+                f"lookup table: {nodes} nodes ({table.entries:,} values); {variable.name}: within {bound:g} "
+                f"{variable.unit} (the bound), largest error found {measured:.3g} {variable.unit} "
+                f"on {table.checked:,} check points",
+                markup=False,
+            )

@@ -112,3 +112,33 @@ def test_json_with_a_repeated_or_misspelt_key_is_one_error_line(run, tmp_path):
         assert result.exit_code == 1 and result.stdout == ""
         lines = result.stderr.splitlines()
         assert len(lines) == 1 and lines[0].startswith(f"error: {path}: {message}"), lines
+
+
+def test_fis_export_writes_the_pair_and_states_the_tables_bound(run, tmp_path):
+    result = run("fis", "export", "paper", "--out", tmp_path / "smds_system.c")
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["smds_system.c", "smds_system.h"]
+    assert "int smds_evaluate(const double *inputs, double *outputs);" in (tmp_path / "smds_system.h").read_text()
+    assert "wrote" in result.stderr and "#include <math.h>" in (tmp_path / "smds_system.c").read_text()
+    single = run("fis", "export", "paper", "--float", "--out", tmp_path / "f.c")
+    assert single.exit_code == 0 and "const float *inputs" in (tmp_path / "f.h").read_text()
+    table = run("fis", "export", "paper", "--to", "lut", "--max-error", "3", "--out", tmp_path / "lut.c")
+    assert table.exit_code == 0, table.output
+    assert "Sm_s: within 3 gf (the bound), largest error found" in table.stdout
+    assert "nodes (" in table.stdout and (tmp_path / "lut.h").exists()
+
+
+@pytest.mark.parametrize(
+    ("arguments", "code", "message"),
+    [
+        (["--max-error", "1"], 2, "applies to --to lut, not --to c"),
+        (["--out", "x.txt"], 1, "--out x.txt: expected a .c file name"),
+        (["--to", "lut", "--max-error", "-1"], 1, "error bound must be a positive number"),
+        (["--to", "fortran"], 2, "fortran"),
+    ],
+)
+def test_fis_export_refuses_in_one_line_and_writes_nothing(run, tmp_path, monkeypatch, arguments, code, message):
+    monkeypatch.chdir(tmp_path)
+    result = run("fis", "export", "paper", *arguments)
+    assert result.exit_code == code and message in result.stderr and "Traceback" not in result.output
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,65 @@
+"""``smds fis export``: a system written as a C99 file pair, its own evaluator or a lookup
+table (:mod:`smds_cli.fuzzy.c_export`, :mod:`smds_cli.fuzzy.lookup_table`)."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+from smds_cli.errors import OutputError, SystemDefinitionError
+from smds_cli.files import check_output_file, write_texts_together
+from smds_cli.fuzzy.c_export import c_files
+from smds_cli.fuzzy.c_source import REALS
+from smds_cli.fuzzy.lookup_table import LookupTable, Progress, build_lookup_table, lut_c_files
+from smds_cli.fuzzy.system import FuzzySystem
+
+ExportKind = Literal["c", "lut"]
+EXPORT_KINDS: tuple[str, ...] = ("c", "lut")
+
+
+@dataclass(frozen=True)
+class Export:
+    """The files written and, for a lookup table, the table (its grid, bound and error)."""
+
+    paths: tuple[Path, Path]
+    table: LookupTable | None = None
+
+
+def export_paths(source: str | os.PathLike, protected: Iterable[Path] = ()) -> tuple[Path, Path]:
+    """The .c file and the .h beside it, both checked before anything is computed."""
+    source_path = Path(source)
+    if source_path.suffix != ".c":
+        raise OutputError(f"--out {source_path}: expected a .c file name (the .h is written beside it)")
+    header = source_path.with_suffix(".h")
+    for path in (source_path, header):
+        check_output_file(path, protected, option="--out")
+    return source_path, header
+
+
+def export_system(
+    system: FuzzySystem,
+    source: str | os.PathLike,
+    kind: ExportKind = "c",
+    real: str = "double",
+    max_error: float | None = None,
+    protected: Iterable[Path] = (),
+    progress: Progress = None,
+) -> Export:
+    """Write ``system`` as ``source`` (.c) and the .h beside it: both or neither."""
+    if kind not in EXPORT_KINDS or real not in REALS:
+        raise SystemDefinitionError(f"expected an export to c or lut in double or float, but got {kind!r}, {real!r}")
+    if max_error is not None and kind != "lut":
+        raise SystemDefinitionError("an error bound applies to a lookup table (--to lut) only")
+    protected = list(protected)
+    source_path, header = export_paths(source, protected)
+    table = None
+    if kind == "lut":
+        table = build_lookup_table(system, max_error, progress)
+        texts = lut_c_files(system, table, header.name, real)
+    else:
+        texts = c_files(system, header.name, real)
+    write_texts_together([(header, texts[0]), (source_path, texts[1])], protected)
+    return Export((source_path, header), table)
