@@ -29,8 +29,8 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 fis_app = typer.Typer(
-    help="Show, convert and evaluate fuzzy system files (.json or MATLAB .fis).",
-    short_help="Show, convert and evaluate fuzzy system files.",
+    help="Show, convert, evaluate and export fuzzy system files (.json or MATLAB .fis).",
+    short_help="Show, convert, evaluate and export fuzzy system files.",
     no_args_is_help=True,
     rich_markup_mode=None,
 )

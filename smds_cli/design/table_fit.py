@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
-from scipy import sparse
 from scipy.optimize import linprog, lsq_linear
 
 from smds_cli.design.monotone import is_monotone_table, monotone_constraints
@@ -64,20 +63,23 @@ class TableProblem:
         self._n_points = len(points)
 
     def _constraints(self, shares: np.ndarray, targets: np.ndarray, prior: np.ndarray):
-        """A_ub x <= b_ub over x = (table v, point errors e, cell deviations g)."""
+        """A_ub x <= b_ub over x = (table v, point errors e, cell deviations g); dense, as the
+        program is small (a few hundred rows) and numpy builds it faster than sparse blocks."""
         n_points, n_cells = shares.shape
-        identity_points, identity_cells = sparse.identity(n_points), sparse.identity(n_cells)
+        identity_points, identity_cells = np.eye(n_points), np.eye(n_cells)
         steps = monotone_constraints(*self.shape)
-        zeros = lambda rows, columns: sparse.csr_array((rows, columns))  # noqa: E731
-        rows = [
-            sparse.hstack([shares, -identity_points, zeros(n_points, n_cells)]),
-            sparse.hstack([-shares, -identity_points, zeros(n_points, n_cells)]),
-            sparse.hstack([identity_cells, zeros(n_cells, n_points), -identity_cells]),
-            sparse.hstack([-identity_cells, zeros(n_cells, n_points), -identity_cells]),
-            sparse.hstack([-steps, zeros(len(steps), n_points + n_cells)]),
-        ]
+        no_points, no_cells = np.zeros((n_cells, n_points)), np.zeros((n_points, n_cells))
+        matrix = np.block(
+            [
+                [shares, -identity_points, no_cells],
+                [-shares, -identity_points, no_cells],
+                [identity_cells, no_points, -identity_cells],
+                [-identity_cells, no_points, -identity_cells],
+                [-steps, np.zeros((len(steps), n_points + n_cells))],
+            ]
+        )
         bound = np.concatenate([targets, -targets, prior, -prior, np.full(len(steps), -MIN_STEP_GF)])
-        return sparse.vstack(rows).tocsr(), bound
+        return matrix, bound
 
     def solve(self, smoothing: float) -> np.ndarray:
         """The table (gf, Table 5's layout) for this smoothing weight."""

@@ -24,7 +24,7 @@ Real = Literal["double", "float"]
 REALS: tuple[str, ...] = ("double", "float")
 FLOAT_MAX = 3.4028234663852886e38
 STATUS_FLAGS = (
-    ("SMDS_OUT_OF_RANGE", 1, "an input lies outside its range"),
+    ("SMDS_OUT_OF_RANGE", 1, "an input lies outside its range: {outside}"),
     ("SMDS_NO_RULE_FIRED", 2, "an output is the middle of its range: no rule reached it"),
     ("SMDS_NOT_FINITE", 4, "an input (or a Sugeno output) is NaN or infinite: every output is NaN"),
 )
@@ -84,10 +84,19 @@ def _variable_lines(system: FuzzySystem, ctype: CType) -> list[str]:
     return [comment_text(line) for line in lines]
 
 
-def header_text(system: FuzzySystem, header_name: str, ctype: CType, what: str) -> str:
-    """The .h file: what was exported, the variables in order, the status flags, the prototype."""
+OUTSIDE = {
+    "c": "evaluated as it is, as MATLAB does",
+    "lut": "taken at the range's nearest end",
+}
+
+
+def header_text(system: FuzzySystem, header_name: str, ctype: CType, what: str, outside: str = "c") -> str:
+    """The .h file: what was exported, the variables in order, the status flags, the prototype
+    (``outside``: what the file does with an input outside its range, c or lut)."""
     guard = guard_name(header_name)
-    flags = [f"#define {name} {value} /* {text} */" for name, value, text in STATUS_FLAGS]
+    flags = [
+        f"#define {name} {value} /* {text.format(outside=OUTSIDE[outside])} */" for name, value, text in STATUS_FLAGS
+    ]
     lines = [
         f"/* {comment_text(header_name)}: the fuzzy system '{comment_text(system.name)}' as C99, "
         "written by smds fis export.",

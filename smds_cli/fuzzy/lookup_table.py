@@ -253,4 +253,4 @@ def lut_c_files(system: FuzzySystem, table: LookupTable, header_name: str, real:
             *_lut_body(system, table, ct),
         ]
     )
-    return header_text(system, header_name, ct, what), source
+    return header_text(system, header_name, ct, what, outside="lut"), source

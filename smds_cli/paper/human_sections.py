@@ -135,6 +135,7 @@ def design(report: Report, out: Path, human: pd.DataFrame, paper: FuzzySystem) -
         report,
         "smds build-fis on the human table, beside the paper's SMDS",
         None,
-        "The design algorithm is in smds_cli/design/ (README: smds build-fis); the systems are in designed/.",
+        "The design algorithm is in smds_cli/design/ (README: smds build-fis; proofs and measured tables: "
+        "docs/design.md); the systems are in designed/.",
         *[f"{title}:\n\n{to_markdown(layouts[title])}" for title in titles],
     )

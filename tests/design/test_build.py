@@ -114,6 +114,19 @@ def test_the_output_does_not_depend_on_its_sampling(built):
     assert (rows["largest_move_gf"] < 1.0).all() and rows["monotone"].all()
 
 
+def test_every_method_is_resolution_free_and_other_samplings_move_it_little(built):
+    # The default and --tune designs alike (the theorem does not depend on the smoothing); at
+    # samplings whose step does not divide the sets' half-width (100 and 1000 points, the
+    # issue's trial) the sampled sets' areas differ by a small part (measured when written:
+    # 0.04 and 0.0004 gf at most).
+    _, cases = input_grid(built.system, 61)
+    for method in built.methods:
+        own = method.system.evaluate(cases)[:, 0]
+        assert np.abs(continuous_centroid(method.system, cases) - own).max() < 1e-9
+        for n in (100, 1000):
+            assert np.abs(with_points(method.system, n).evaluate(cases)[:, 0] - own).max() < 0.1
+
+
 def test_the_sugeno_form_gives_the_same_outputs(human, built):
     sugeno = build_fis(human, DesignSettings(kind="sugeno"))
     assert (sugeno.system.type, sugeno.system.defuzzification, sugeno.system.and_method) == ("sugeno", "wtaver", "prod")
@@ -160,7 +173,8 @@ def test_random_monotone_human_tables_give_monotone_surfaces(margins, smoothing)
     points = training_points(monotone_table(margins), DesignSettings())
     (system,) = design_with(points, design_sets(points, DesignSettings()), (smoothing,))
     assert surface_monotonicity(system, 61).n_falls == 0
-    assert surface_monotonicity(with_points(system, 1001), 61).n_falls == 0
+    _, cases = input_grid(system, 61)
+    assert falls_of(system, continuous_centroid(system, cases), 61).n_falls == 0
 
 
 @settings(max_examples=8)
