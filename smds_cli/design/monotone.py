@@ -41,8 +41,8 @@ Proof:
 The step in 2 is why the sets are whole, equal and h = 12 steps of a 100-step range: a set cut
 by the range's end, or a set clipped (min implication) instead of scaled, has an area that
 depends on where the samples fall, and the centroid then moves with the resolution (the
-previous layout, one spike half a sample wide per rule value, moved by up to 76 gf at 100
-samples). MATLAB's min AND would need more: the weighted mean of a monotone table with
+previous layout, one spike half a sample wide per rule value, moved by up to 51.6 gf at 100
+samples on the 61 x 61 grid). MATLAB's min AND would need more: the weighted mean of a monotone table with
 min strengths dips unless each 2 x 2 block is balanced (the previous layout's inequalities).
 """
 

@@ -33,6 +33,10 @@ def export_paths(source: str | os.PathLike, protected: Iterable[Path] = ()) -> t
     source_path = Path(source)
     if source_path.suffix != ".c":
         raise OutputError(f"--out {source_path}: expected a .c file name (the .h is written beside it)")
+    if any(c in source_path.name for c in '"\\') or not source_path.name.isprintable():
+        raise OutputError(
+            f"--out {source_path.name!r}: a C file name cannot hold quotes, backslashes or control characters"
+        )
     header = source_path.with_suffix(".h")
     for path in (source_path, header):
         check_output_file(path, protected, option="--out")

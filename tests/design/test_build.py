@@ -334,3 +334,12 @@ def test_trials_that_are_not_the_tables_are_refused(human):
     fewer = table.assign(n_used=69)
     with pytest.raises(InputDataError, match=r"70 ok trial\(s\) .* from 69"):
         build_fis(fewer, settings, trials=trials)
+
+
+def test_the_written_design_reads_back_to_the_same_outputs(built, tmp_path):
+    # Rule weights in hundredths, negative range ends and the prod-sum methods survive both
+    # formats (the .fis drops only labels and units).
+    written = write_system_files(built.system, tmp_path / "d.json", tmp_path / "d.fis")
+    _, cases = input_grid(built.system, 31)
+    for path in written:
+        np.testing.assert_array_equal(load_fis(path).evaluate(cases), built.system.evaluate(cases))

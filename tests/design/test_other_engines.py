@@ -2,7 +2,7 @@
 scikit-fuzzy with their documented defuzzifier settings, agrees with smds on the 61 x 61 grid
 (issue 20: within 1 gf; it agrees far closer). Where the engines' semantics differ: fuzzylite
 integrates by the midpoint rule (100 samples) and treats activation degrees within its
-tolerance (1e-6) as 0, which moves two of the 3,721 cases by under 0.001 gf; scikit-fuzzy
+tolerance (1e-5) as 0, which moves two of the 3,721 cases by under 0.001 gf; scikit-fuzzy
 integrates the piecewise-linear set through MATLAB's 101 samples, exact here because every
 corner of the designed sets is a sample."""
 
@@ -48,4 +48,4 @@ def test_pyfuzzylite_agrees(designed, part):
     system, plain, cases = designed
     chunk = np.array_split(cases, CHUNKS)[part]
     difference = np.abs(fuzzylite_evaluator(plain)(chunk) - system.evaluate(chunk)[:, 0])
-    assert difference.max() < 1e-3  # 1e-13 but where fuzzylite drops a rule below 1e-6
+    assert difference.max() < 1e-3  # 1e-13 but where fuzzylite drops a rule below 1e-5

@@ -123,6 +123,8 @@ def test_the_status_flags(tmp_path):
 def test_both_files_or_neither_and_one_line_errors(tmp_path):
     with pytest.raises(OutputError, match=r"--out .*s.txt: expected a .c file name"):
         export_system(one_input_system(), tmp_path / "s.txt")
+    with pytest.raises(OutputError, match="cannot hold quotes, backslashes or control characters"):
+        export_system(one_input_system(), tmp_path / 'a"b.c')  # '#include "a"b.h"' would not compile
     (tmp_path / "s.h").mkdir()
     with pytest.raises(OutputError, match="expected a file name for the output, but it is a folder"):
         export_system(one_input_system(), tmp_path / "s.c")
