@@ -1,90 +1,107 @@
-"""``smds benchmark``: safety-margin controllers on the same randomised lifting tasks, with their
-drop and crush rates.
+"""``smds benchmark``: grip controllers on the same randomised lifting tasks, with their drop and
+crush rates, what their grip costs, and how they differ on the same episodes.
 
-1. Draw the episodes (objects, disturbances; episodes.py) in units of UNIT_EPISODES.
+1. Draw the episodes (objects, disturbances; episodes.py) in units of work (at most
+   UNIT_EPISODES, fewer for long holds so that a unit's hold grid stays within GRID_CELLS).
 2. Run every controller on every unit (simulation.py), in worker processes when asked; each
    episode's randomness is its own, so the split changes no number.
-3. Tally per episode: dropped if the object is never lifted or the held grip is below the least
-   grip that holds, 2 mu(t) Fn < W (1 + a(t) / g) at some instant; crushed if the grip ever
-   exceeds the crush limit; infeasible if no constant grip within the hand's limit avoids both.
-4. Summarise per controller and per CoF band; every rate is over the feasible episodes.
+3. Count each unit's episodes (tallies.py) as it comes: only the counts stay in memory, and the
+   episodes' rows only when they are asked for (at most MAX_KEPT_ROWS).
+4. Tabulate per controller, against the reference, by cause of failure and per group of
+   episodes; every rate is over the feasible episodes, with its 95 % Wilson interval.
 """
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from smds_cli.control.controllers import Controller
-from smds_cli.control.episodes import Episodes, draw_episodes, feasible, required_grip_gf
-from smds_cli.control.lifting import PAPER_COFS
-from smds_cli.control.scenarios import Scenario
-from smds_cli.control.simulation import Outcome, simulate
+from smds_cli.control.controllers import (
+    DEFAULT_CONTROLLERS,
+    Controller,
+    Oracle,
+    Reactive,
+    controller_sources,
+    parse_controller,
+    parse_controllers,
+)
+from smds_cli.control.episode_table import episode_table
+from smds_cli.control.episodes import draw_episodes
+from smds_cli.control.scenarios import (
+    DEFAULT_SCENARIO,
+    SCENARIO_NAMES,
+    SENSOR_STEP_S,
+    Scenario,
+    load_scenario,
+    override,
+    scenario_record,
+)
+from smds_cli.control.simulation import simulate
+from smds_cli.control.tallies import cause_table, group_table, merge, paired_table, summary_table, tally
 from smds_cli.errors import InputDataError
-from smds_cli.user_tables import read_csv_table
 from smds_cli.workers import default_workers, map_in_order
 
 UNIT_EPISODES = 20_000  # episodes a worker runs at once, every controller on the same objects
+GRID_CELLS = 6_000_000  # episodes x hold control steps of a unit's hold grid (two float arrays of it)
 PARALLEL_FROM = 40_000  # controller-episodes; below this, worker processes cost more than they save
 DEFAULT_EPISODES = 20_000
+DEFAULT_REFERENCE = "paper"
+MAX_EPISODES = 10_000_000  # a run's episodes (about an hour here); its memory is the counts' alone
+MAX_KEPT_ROWS = 2_000_000  # controller-episodes whose rows are kept (--episodes-out, plot): about 1 GB
 TRADEOFF_MARGINS = (0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0)  # smds plot benchmark's curve
-
-DRAWN_COLUMNS = ["weight_gf", "cof", "crush_gf", "move_distance_m", "move_duration_s"]
-DRAWN_COLUMNS += ["cof_drop_fraction", "cof_drop_time_s"]
-OBJECT_COLUMNS = DRAWN_COLUMNS + ["required_grip_gf", "feasible"]
-OUTCOME_COLUMNS = ["lifted", "liftoff_s", "steps", "liftoff_grip_gf", "held_grip_gf", "max_grip_gf"]
-EPISODE_COLUMNS = ["controller", "episode"] + OBJECT_COLUMNS + OUTCOME_COLUMNS + ["excess_pct", "dropped", "crushed"]
-SUMMARY_COLUMNS = ["controller", "episodes", "success_rate", "drop_rate", "crush_rate", "infeasible"]
-SUMMARY_COLUMNS += ["mean_excess_pct", "p95_excess_pct", "mean_liftoff_s", "mean_steps"]
-BAND_CENTRES = tuple(sorted(PAPER_COFS))  # the paper's five CoFs
 
 
 @dataclass(frozen=True)
 class BenchmarkResult:
-    """A benchmark run: its scenario and seed, ``episodes`` (one row per controller and episode,
-    EPISODE_COLUMNS), ``summary`` (one row per controller, SUMMARY_COLUMNS) and ``bands`` (the
-    same per CoF band, a ``cof_band`` column after ``controller``)."""
+    """A benchmark run: its scenario, seed and reference controller; ``summary`` (one row per
+    controller, tallies.SUMMARY_COLUMNS), ``paired`` (against the reference), ``causes`` (failures
+    by cause), ``groups`` (per group of episodes, tallies.GROUP_COLUMNS) and, when kept,
+    ``episodes`` (one row per controller and episode, episode_table.EPISODE_COLUMNS)."""
 
     scenario: Scenario
     seed: int
-    episodes: pd.DataFrame
+    reference: str
     summary: pd.DataFrame
-    bands: pd.DataFrame
+    paired: pd.DataFrame
+    causes: pd.DataFrame
+    groups: pd.DataFrame
+    episodes: pd.DataFrame | None
+
+    @property
+    def bands(self) -> pd.DataFrame:
+        """The groups by CoF band, with the band's centre in a column ``cof_band``."""
+        rows = self.groups[self.groups["grouping"] == "cof_band"]
+        rows = rows.assign(cof_band=rows["low"]).drop(columns=["grouping", "group", "low", "high"])
+        return rows[["controller", "cof_band", *[c for c in rows.columns if c not in ("controller", "cof_band")]]]
 
 
-def cof_band(cof: np.ndarray) -> np.ndarray:
-    """The nearest of the paper's five CoFs on a log scale: the bands meet at geometric means."""
-    centres = np.asarray(BAND_CENTRES)
-    edges = np.sqrt(centres[:-1] * centres[1:])
-    return centres[np.searchsorted(edges, np.asarray(cof), side="right")]
+def _servo(controller: Controller) -> tuple[float | None, bool]:
+    if isinstance(controller, Oracle) or controller.servo is None:
+        return None, False
+    return controller.servo.gain_per_s, isinstance(controller, Reactive)
 
 
-def episode_table(label: str, episodes: Episodes, scenario: Scenario, outcome: Outcome) -> pd.DataFrame:
-    """One controller's episodes as rows (EPISODE_COLUMNS), with the drop and crush verdicts."""
-    required = required_grip_gf(episodes, scenario)
-    held = outcome.held_grip_gf
-    table = {
-        "controller": label,
-        "episode": episodes.number,
-        **{name: getattr(episodes, name) for name in DRAWN_COLUMNS},
-        "required_grip_gf": required,
-        "feasible": feasible(episodes, scenario),
-        **{name: getattr(outcome, name) for name in OUTCOME_COLUMNS},
-        "excess_pct": (held - required) / required * 100.0,
-        "dropped": ~outcome.lifted | ~(held >= required),
-        "crushed": outcome.max_grip_gf > episodes.crush_gf,
-    }
-    return pd.DataFrame(table, columns=EPISODE_COLUMNS)
-
-
-def _run_unit(unit: tuple[Sequence[Controller], Scenario, int, int, int]) -> list:
-    controllers, scenario, seed, start, stop = unit
+def _run_unit(unit: tuple[Sequence[Controller], Scenario, int, int, int, str | None, bool]):
+    controllers, scenario, seed, start, stop, reference, keep = unit
     episodes = draw_episodes(scenario, seed, start, stop)
-    return [episode_table(c.label, episodes, scenario, simulate(c, episodes, scenario)) for c in controllers]
+    shared: dict = {}
+    tables = []
+    for controller in controllers:
+        outcome = simulate(controller, episodes, scenario, shared)
+        tables.append(episode_table(controller.label, episodes, scenario, shared["required"], outcome, *_servo(controller)))
+    table = pd.concat(tables, ignore_index=True)
+    return tally(table, reference), (table if keep else None)
+
+
+def unit_size(scenario: Scenario) -> int:
+    """Episodes per unit: UNIT_EPISODES, or fewer when the hold has many control steps."""
+    longest_ms = (scenario.move_duration_s.high + scenario.hold_s) / SENSOR_STEP_S + 1
+    steps = longest_ms / (scenario.hold_step_s / SENSOR_STEP_S) + 1
+    return int(max(1, min(UNIT_EPISODES, GRID_CELLS // steps)))
 
 
 def default_jobs(work: int) -> int:
@@ -93,71 +110,21 @@ def default_jobs(work: int) -> int:
     return default_workers(work, PARALLEL_FROM)
 
 
-def _run_units(
-    controllers: Sequence[Controller], scenario: Scenario, seed: int, n: int, jobs: int, progress
-) -> list[list[pd.DataFrame]]:
-    starts = list(range(0, n, UNIT_EPISODES))
-    stops = [min(s + UNIT_EPISODES, n) for s in starts]
-    units = [(controllers, scenario, seed, start, stop) for start, stop in zip(starts, stops)]
-    tables = []
-    for unit in map_in_order(_run_unit, units, jobs):
-        tables.append(unit)
-        if progress is not None:
-            progress(len(tables), len(starts))
-    return tables
-
-
-def _tally(group: pd.DataFrame) -> pd.Series:
-    ok = group[group["feasible"]]
-    lifted = ok[ok["lifted"]]
-    rate = (lambda flags: float(flags.mean())) if len(ok) else (lambda flags: float("nan"))
-    return pd.Series(
-        {
-            "episodes": len(group),
-            "success_rate": rate(~ok["dropped"] & ~ok["crushed"]),
-            "drop_rate": rate(ok["dropped"]),
-            "crush_rate": rate(ok["crushed"]),
-            "infeasible": int((~group["feasible"]).sum()),
-            "mean_excess_pct": lifted["excess_pct"].mean(),
-            "p95_excess_pct": lifted["excess_pct"].quantile(0.95) if len(lifted) else float("nan"),
-            "mean_liftoff_s": lifted["liftoff_s"].mean(),
-            "mean_steps": lifted["steps"].mean(),
-        }
-    )
-
-
-def summarise(episodes: pd.DataFrame, by_band: bool = False) -> pd.DataFrame:
-    """Per controller (in first-seen order), or per controller and CoF band: SUMMARY_COLUMNS.
-
-    Rates are over the feasible episodes; excess grip, lift-off time and steps over the
-    feasible ones the controller lifted.
-    """
-    keys = ["controller", "cof_band"] if by_band else ["controller"]
-    frame = episodes.assign(cof_band=cof_band(episodes["cof"].to_numpy(float))) if by_band else episodes
-    order = {label: k for k, label in enumerate(dict.fromkeys(episodes["controller"]))}
-    groups = [
-        (key if isinstance(key, tuple) else (key,), _tally(group)) for key, group in frame.groupby(keys, sort=False)
-    ]
-    groups.sort(key=lambda item: (order[item[0][0]], *item[0][1:]))
-    rows = [{**dict(zip(keys, key)), **tally.to_dict()} for key, tally in groups]
-    columns = SUMMARY_COLUMNS[:1] + keys[1:] + SUMMARY_COLUMNS[1:]
-    table = pd.DataFrame(rows, columns=columns)
-    return table.astype({"episodes": int, "infeasible": int})
-
-
-def read_episode_table(path: str | os.PathLike) -> pd.DataFrame:
-    """An episodes CSV written by ``smds benchmark --episodes-out``, checked."""
-    table = read_csv_table(path, InputDataError, ("controller",))
-    missing = [c for c in EPISODE_COLUMNS if c not in table.columns]
-    if missing:
-        raise InputDataError(f"{path}: missing column(s) {', '.join(missing)} (expected smds benchmark --episodes-out)")
-    for column in ("feasible", "lifted", "dropped", "crushed"):
-        if table[column].dtype != bool:
-            raise InputDataError(f"{path}: column {column}: expected True or False in every row")
-    for column in ("cof", "excess_pct", "liftoff_s", "steps"):
-        if not pd.api.types.is_numeric_dtype(table[column]):
-            raise InputDataError(f"{path}: column {column}: expected numbers")
-    return table
+def check_run(controllers: Sequence[Controller], episodes: int, keep_episodes: bool, reference: str | None) -> None:
+    """The run's size and reference, checked before any work (the limits are stated above)."""
+    if not controllers:
+        raise InputDataError("expected at least one controller")
+    if not 1 <= episodes <= MAX_EPISODES:
+        raise InputDataError(f"episodes: expected 1 to {MAX_EPISODES:,} (one run's counts), but got {episodes:,}")
+    rows = episodes * len(controllers)
+    if keep_episodes and rows > MAX_KEPT_ROWS:
+        raise InputDataError(
+            f"episodes: {episodes:,} x {len(controllers)} controllers make {rows:,} rows to keep, more than "
+            f"{MAX_KEPT_ROWS:,}; run fewer episodes, or without the episodes' rows"
+        )
+    labels = [c.label for c in controllers]
+    if reference is not None and reference not in labels:
+        raise InputDataError(f"reference {reference!r}: expected one of the controllers ({', '.join(labels)})")
 
 
 def run_benchmark(
@@ -167,17 +134,102 @@ def run_benchmark(
     seed: int = 1,
     jobs: int | None = None,
     progress: Callable[[int, int], None] | None = None,
+    reference: str | None = None,
+    keep_episodes: bool = True,
 ) -> BenchmarkResult:
     """Every controller on the same ``episodes`` episodes of ``scenario`` (see the module's steps).
 
     Deterministic for a ``seed`` whatever ``jobs`` (worker processes; default: default_jobs).
-    ``progress`` is called with (units done, units).
+    ``reference`` (a controller's label; default the first) is the one the others are paired
+    with. ``progress`` is called with (units done, units).
     """
-    if episodes < 1:
-        raise InputDataError(f"episodes must be at least 1, but got {episodes}")
-    if not controllers:
-        raise InputDataError("expected at least one controller")
+    check_run(controllers, episodes, keep_episodes, reference)
+    reference = controllers[0].label if reference is None else reference
     jobs = default_jobs(episodes * len(controllers)) if jobs is None else jobs
-    units = _run_units(controllers, scenario, seed, episodes, jobs, progress)
-    table = pd.concat([units[u][c] for c in range(len(controllers)) for u in range(len(units))], ignore_index=True)
-    return BenchmarkResult(scenario, seed, table, summarise(table), summarise(table, by_band=True))
+    size = unit_size(scenario)
+    starts = range(0, episodes, size)
+    units = [(controllers, scenario, seed, s, min(s + size, episodes), reference, keep_episodes) for s in starts]
+    counts, kept = [], []
+    for done, (counted, table) in enumerate(map_in_order(_run_unit, units, jobs), start=1):
+        counts.append(counted)
+        if table is not None:
+            kept.append(table)
+        if progress is not None:
+            progress(done, len(units))
+    merged = merge(counts)
+    rows = None
+    if kept:  # controller by controller (in the given order), each in episode order
+        rows = pd.concat(kept, ignore_index=True)
+        order = rows["controller"].map({c.label: k for k, c in enumerate(controllers)}).to_numpy()
+        rows = rows.iloc[np.lexsort((rows["episode"].to_numpy(), order))].reset_index(drop=True)
+    return result_of(scenario, seed, reference, merged, rows)
+
+
+def result_of(scenario: Scenario, seed: int, reference: str, counts: pd.DataFrame, rows) -> BenchmarkResult:
+    """The tables of a run's merged counts."""
+    summary = summary_table(counts)
+    return BenchmarkResult(scenario, seed, reference, summary, paired_table(counts, reference), cause_table(counts),
+                           group_table(counts), rows)  # fmt: skip
+
+
+def summarise_episodes(table: pd.DataFrame, reference: str | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The summary and the groups of saved episode rows (a file from --episodes-out)."""
+    counts = tally(table, reference)
+    return summary_table(counts), group_table(counts)
+
+
+
+@dataclass(frozen=True)
+class BenchmarkPlan:
+    """A benchmark ready to run: its controllers (the reference among them), scenario and size,
+    and the files it reads (which no output may replace)."""
+
+    controllers: tuple[Controller, ...]
+    scenario: Scenario
+    episodes: int
+    seed: int
+    reference: str
+    inputs: tuple[Path, ...]
+
+    def run(self, jobs: int | None = None, progress=None, keep_episodes: bool = True) -> BenchmarkResult:
+        return run_benchmark(self.controllers, self.scenario, self.episodes, self.seed, jobs, progress,
+                             self.reference, keep_episodes)  # fmt: skip
+
+
+def plan_benchmark(
+    controllers: str = DEFAULT_CONTROLLERS,
+    scenario: str = DEFAULT_SCENARIO,
+    episodes: int = DEFAULT_EPISODES,
+    seed: int = 1,
+    reference: str = DEFAULT_REFERENCE,
+    output: str | None = None,
+    step_s: float | None = None,
+) -> BenchmarkPlan:
+    """The controllers (a comma list of controllers.CONTROLLER_FORMS; ``output`` names every
+    SMDS's margin output), the scenario (a name or a file; ``step_s`` replaces its lift step) and
+    the reference, parsed and checked. A reference not in the list is run first."""
+    task = load_scenario(scenario)
+    if step_s is not None:
+        task = override(task, "step_s", step_s=step_s)
+    chosen = parse_controllers(controllers, output)
+    labels = [c.label for c in chosen]
+    if reference.strip() not in labels:
+        chosen.insert(0, parse_controller(reference, output))
+    check_run(chosen, episodes, False, None)
+    given = Path(scenario)
+    inputs = ([given] if scenario not in SCENARIO_NAMES and given.exists() else []) + controller_sources(chosen)
+    return BenchmarkPlan(tuple(chosen), task, episodes, seed, reference.strip(), tuple(inputs))
+
+
+def benchmark_record(result: BenchmarkResult) -> dict:
+    """The run as JSON-ready data: the scenario in its file's form, the seed, the reference and
+    every table."""
+    return {
+        "scenario": scenario_record(result.scenario),
+        "seed": result.seed,
+        "reference": result.reference,
+        "summary": result.summary,
+        "paired": result.paired,
+        "causes": result.causes,
+        "groups": result.groups,
+    }

@@ -1,10 +1,13 @@
 """The grip controllers the benchmark puts side by side, each vectorised over episodes.
 
-Margin policies say how much grip to add at a slip point (Ft_s, Fn_s), the paper's loop
+A margin policy says how much grip to add at a slip point (Ft_s, Fn_s), the paper's loop
 (Figure 11): ``paper`` and any .fis/.json SMDS, ``fixed:K`` (K x the slip grip Fn_s) and
-``human`` (the human optimum of Tables 3-4). Two controllers work otherwise: ``reactive`` (a
-slip-triggered grip increase after Romano et al. 2011) and ``oracle`` (knows the object and the
-disturbances; the lower bound on grip).
+``human`` (the human optimum of Tables 3-4). It sets the grip through the lift and at lift-off
+(the lifting derivation, Figure 14) and holds it open-loop, unless given the slip servo of
+Romano et al. 2011 on top (``+reactive``, or ``hybrid:SYSTEM`` for an SMDS: what a person does,
+a margin from weight and friction plus a triggered correction). ``reactive`` is that servo alone,
+through the lift and the hold; ``oracle`` knows the object and its disturbances and holds the
+least grip that never lets it slide.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.datasets import dataset_path
-from smds_cli.errors import InputDataError
+from smds_cli.errors import InputDataError, SmdsError
 from smds_cli.fuzzy.inference import evaluate
 from smds_cli.fuzzy.loading import PRESETS, load_fis
 from smds_cli.fuzzy.slip_point import margin_output_index, slip_point_columns, slip_point_inputs
@@ -25,21 +28,26 @@ from smds_cli.fuzzy.system import FuzzySystem
 from smds_cli.trials.human_table import read_human_table, usable_points
 from smds_cli.trials.margins import safety_margin_pct
 
-DEFAULT_CONTROLLERS = "paper,fixed:0.1,fixed:0.2,fixed:0.4,human,reactive,oracle"
+DEFAULT_CONTROLLERS = "paper,hybrid:paper,fixed:0.1,fixed:0.2,fixed:0.4,human,reactive,oracle"
+SERVO_SUFFIX = "+reactive"
 CONTROLLER_FORMS = (
     "paper (the paper's SMDS), a .fis or .json file, fixed:K (K x the slip grip, e.g. fixed:0.2), "
-    "human or human:FILE (a human optimum table), reactive or reactive:latency_s=L:gain_per_s=G, oracle"
+    "human or human:FILE (a human optimum table), any of these with +reactive (the slip servo on top), "
+    "hybrid:SYSTEM (an SMDS with the slip servo), reactive or reactive:gain_per_s=G, oracle"
 )
+ROMANO_GAIN_PER_S = math.log(1.002) / 0.001  # pr2_gripper_sensor: x 1.002 per 1 ms tick while slip is sensed
+MAX_GAIN_PER_S = 1000.0
 
 
 @dataclass(frozen=True)
 class FuzzyMargin:
     """An SMDS: the margin is its output ``output`` (default Sm_s, or its only output) at
-    (Ft_s, Fn_s); inputs and output matched by name."""
+    (Ft_s, Fn_s); inputs and output matched by name. ``source`` is the file it was read from."""
 
     label: str
     system: FuzzySystem = field(repr=False)
     output: str | None = None
+    source: Path | None = None
 
     def __post_init__(self) -> None:
         slip_point_columns(self.system)
@@ -57,6 +65,7 @@ class FixedMargin:
 
     label: str
     fraction: float
+    source: Path | None = None
 
     def margin_gf(self, ft_gf: np.ndarray, fn_gf: np.ndarray) -> np.ndarray:
         return self.fraction * np.asarray(fn_gf, dtype=float)
@@ -76,9 +85,10 @@ class HumanMargin:
     log_cofs: np.ndarray = field(repr=False)
     weights_gf: tuple[np.ndarray, ...] = field(repr=False)
     sm_pct: tuple[np.ndarray, ...] = field(repr=False)
+    source: Path | None = None
 
     @classmethod
-    def from_table(cls, label: str, table: pd.DataFrame) -> HumanMargin:
+    def from_table(cls, label: str, table: pd.DataFrame, source: Path | None = None) -> HumanMargin:
         points = usable_points(table)
         if points.empty:
             raise InputDataError(f"{label}: the human table has no point with a margin")
@@ -86,7 +96,7 @@ class HumanMargin:
         rows = sorted(points.assign(pct=pct).groupby("cof"), key=lambda item: item[0])
         weights = tuple(row.sort_values("weight_gf")["weight_gf"].to_numpy(float) for _, row in rows)
         pcts = tuple(row.sort_values("weight_gf")["pct"].to_numpy(float) for _, row in rows)
-        return cls(label, np.log([cof for cof, _ in rows]), weights, pcts)
+        return cls(label, np.log([cof for cof, _ in rows]), weights, pcts, source)
 
     def sm_pct_at(self, weight_gf: np.ndarray, cof: np.ndarray) -> np.ndarray:
         """The interpolated human Sm% at (weight, CoF)."""
@@ -106,26 +116,56 @@ class HumanMargin:
         return self.sm_pct_at(ft_gf, cof) / 100.0 * fn
 
 
+MarginPolicy = FuzzyMargin | FixedMargin | HumanMargin
+
+
+@dataclass(frozen=True)
+class SlipServo:
+    """The slip servo of Romano et al. 2011 (pr2_gripper_sensor): at every control step of the
+    hold at which slip is sensed, the grip command grows by ``gain_per_s`` of itself a second
+    (their 1.002 per 1 ms tick is 2.0 / s); it never lets go."""
+
+    gain_per_s: float = ROMANO_GAIN_PER_S
+
+
+@dataclass(frozen=True)
+class MarginController:
+    """A margin policy through the lift and at lift-off, open-loop in the hold or with ``servo``
+    (the policy's label is its own name: ``paper`` in ``hybrid:paper``)."""
+
+    label: str
+    policy: MarginPolicy
+    servo: SlipServo | None = None
+
+
 @dataclass(frozen=True)
 class Reactive:
-    """Slip-triggered grip increase (Romano et al. 2011): while the object slips the grip grows
-    by ``gain_per_s`` of itself a second (their 1.002 per 1 ms tick is 2.0 / s); the slip's end,
-    lift-off, is noticed ``latency_s`` later, and the grip reached then is held."""
+    """The slip servo alone: the grip grows by ``gain_per_s`` of itself a second while the object
+    slips, in the lift (until lift-off is sensed, a latency late) and in the hold."""
 
     label: str = "reactive"
-    latency_s: float = 0.06
-    gain_per_s: float = 2.0
+    gain_per_s: float = ROMANO_GAIN_PER_S
+
+    @property
+    def servo(self) -> SlipServo:
+        return SlipServo(self.gain_per_s)
 
 
 @dataclass(frozen=True)
 class Oracle:
-    """Knows W, mu(t) and a(t) and grips with the least constant force that holds."""
+    """Knows W, mu_s(t) and L(t) and grips with the least constant force that never lets the
+    object slide, from the first step (an actuator without a rate limit)."""
 
     label: str = "oracle"
 
 
-Controller = FuzzyMargin | FixedMargin | HumanMargin | Reactive | Oracle
-MarginPolicy = FuzzyMargin | FixedMargin | HumanMargin
+Controller = MarginController | Reactive | Oracle
+
+
+def controller_sources(controllers: list[Controller]) -> list[Path]:
+    """The files the controllers were read from (an output must never replace one)."""
+    policies = [c.policy for c in controllers if isinstance(c, MarginController)]
+    return [p.source for p in policies if p.source is not None]
 
 
 def _number(text: str, spec: str) -> float:
@@ -142,36 +182,77 @@ def _reactive(spec: str, options: str) -> Reactive:
     values = {}
     for option in filter(None, options.split(":")):
         key, _, value = option.partition("=")
-        if key not in ("latency_s", "gain_per_s") or not value:
-            raise InputDataError(f"controller {spec!r}: expected latency_s=SECONDS or gain_per_s=RATE, got {option!r}")
-        values[key] = _number(value, spec)
-        if not values[key] > 0:
-            raise InputDataError(f"controller {spec!r}: {key} must be positive, but got {value}")
+        if key == "latency_s":
+            raise InputDataError(
+                f"controller {spec!r}: the slip latency belongs to the scenario (slip_latency_s); expected gain_per_s=RATE"
+            )
+        if key != "gain_per_s" or not value:
+            raise InputDataError(f"controller {spec!r}: expected gain_per_s=RATE, got {option!r}")
+        gain = _number(value, spec)
+        if not 0 < gain <= MAX_GAIN_PER_S:
+            raise InputDataError(f"controller {spec!r}: gain_per_s must be in (0, {MAX_GAIN_PER_S:g}], but got {value}")
+        values[key] = gain
     return Reactive(spec, **values)
 
 
-def parse_controller(spec: str) -> Controller:
-    """One controller from its name (see CONTROLLER_FORMS), or an error listing the forms."""
-    spec = spec.strip()
-    kind, _, argument = spec.partition(":")
+def _is_system_file(text: str) -> bool:
+    return Path(text).suffix.lower() in (".fis", ".json") and Path(text).is_file()
+
+
+def _fuzzy(spec: str, name: str, output: str | None) -> FuzzyMargin:
+    try:
+        system = load_fis(name)
+    except SmdsError as problem:
+        raise InputDataError(f"controller {spec!r}: {problem}") from None
+    return FuzzyMargin(name, system, output, None if name in PRESETS else Path(name))
+
+
+def _policy(spec: str, base: str, output: str | None) -> MarginPolicy | None:
+    """The margin policy ``base`` names, or None when it names none (reactive, oracle, hybrid)."""
+    if base in PRESETS or _is_system_file(base):  # a file's name may hold ':' (./odd:name.json)
+        return _fuzzy(spec, base, output)
+    kind, _, argument = base.partition(":")
     if kind == "fixed" and argument:
         fraction = _number(argument, spec)
-        if not fraction >= 0:
-            raise InputDataError(f"controller {spec!r}: the margin K must be at least 0, but got {argument}")
-        return FixedMargin(spec, fraction)
+        if not 0 <= fraction <= 100:
+            raise InputDataError(f"controller {spec!r}: the margin K must be in [0, 100], but got {argument}")
+        return FixedMargin(base, fraction)
     if kind == "human":
-        table = argument or dataset_path("paper", "human_optimum.csv")
-        return HumanMargin.from_table(spec, read_human_table(table))
-    if kind == "reactive":
-        return _reactive(spec, argument)
-    if spec == "oracle":
-        return Oracle()
-    if spec in PRESETS or Path(spec).suffix.lower() in (".fis", ".json"):
-        return FuzzyMargin(spec, load_fis(spec))
+        table = Path(argument) if argument else dataset_path("paper", "human_optimum.csv")
+        return HumanMargin.from_table(base, read_human_table(table), Path(argument) if argument else None)
+    if kind in ("hybrid", "reactive", "oracle"):
+        return None
+    if Path(base).suffix.lower() in (".fis", ".json"):
+        return _fuzzy(spec, base, output)
     raise InputDataError(f"unknown controller {spec!r}: expected {CONTROLLER_FORMS}")
 
 
-def parse_controllers(text: str = DEFAULT_CONTROLLERS) -> list[Controller]:
+def parse_controller(spec: str, output: str | None = None) -> Controller:
+    """One controller from its name (see CONTROLLER_FORMS), or an error naming it. ``output`` names
+    the margin output of every SMDS (default: Sm_s, or its only output)."""
+    spec = spec.strip()
+    servo = spec.endswith(SERVO_SUFFIX) and not _is_system_file(spec)
+    base = spec[: -len(SERVO_SUFFIX)] if servo else spec
+    policy = _policy(spec, base, output)
+    if policy is not None:
+        return MarginController(spec, policy, SlipServo() if servo else None)
+    kind, _, argument = base.partition(":")
+    if servo:
+        raise InputDataError(f"controller {spec!r}: {SERVO_SUFFIX} goes after paper, a system file, fixed:K or human")
+    if kind == "hybrid":
+        if not argument:
+            raise InputDataError(f"controller {spec!r}: expected hybrid:SYSTEM (paper, or a .fis or .json file)")
+        if argument not in PRESETS and Path(argument).suffix.lower() not in (".fis", ".json"):
+            raise InputDataError(f"controller {spec!r}: expected hybrid:SYSTEM (paper, or a .fis or .json file)")
+        return MarginController(spec, _fuzzy(spec, argument, output), SlipServo())
+    if kind == "reactive":
+        return _reactive(spec, argument)
+    if base == "oracle":
+        return Oracle()
+    raise InputDataError(f"unknown controller {spec!r}: expected {CONTROLLER_FORMS}")
+
+
+def parse_controllers(text: str = DEFAULT_CONTROLLERS, output: str | None = None) -> list[Controller]:
     """Controllers from a comma list; a name given twice is an error."""
     specs = [s.strip() for s in text.split(",")]
     if not any(specs):
@@ -181,4 +262,4 @@ def parse_controllers(text: str = DEFAULT_CONTROLLERS) -> list[Controller]:
     repeated = sorted({s for s in specs if specs.count(s) > 1})
     if repeated:
         raise InputDataError(f"--controllers: {repeated[0]!r} is given twice")
-    return [parse_controller(s) for s in specs]
+    return [parse_controller(s, output) for s in specs]

@@ -1,20 +1,21 @@
 """The benchmark's episodes: one object and its disturbances each, drawn so that every controller
 meets the same ones (common random numbers) and no number depends on how the work is split.
 
-Episode i belongs to block i // BLOCK_EPISODES; a block's objects come from the stream
-``SeedSequence(seed, spawn_key=(block, 0))`` and its sensor noise from ``(block, 1)``, always
-drawn for the whole block. So episode i's object and its noise at control step k are the same in
-a run of any length, in any worker process, for every controller.
+Episode i belongs to block i // BLOCK_EPISODES; a block's objects and disturbances come from the
+stream ``SeedSequence(seed, spawn_key=(block, 0))`` and its sensor noise from ``(block, 1)``,
+always drawn for the whole block. So episode i's object and its noise at control step k are the
+same in a run of any length, in any worker process, for every controller.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
 import numpy as np
 
-from smds_cli.control.scenarios import Scenario
-from smds_cli.control.transport import peak_load_factor
+from smds_cli.control.scenarios import SENSOR_STEP_S, Scenario
+from smds_cli.control.transport import peak_acceleration_g
 from smds_cli.trials.margins import slip_grip_force_gf
 
 BLOCK_EPISODES = 100
@@ -29,19 +30,27 @@ def _generator(seed: int, block: int, stream: int) -> np.random.Generator:
 class Episodes:
     """Objects and disturbances, one entry per episode (the Scenario's parameters, drawn).
 
-    ``number`` is each episode's 0-based number in the run; ``weight_noise`` the standard normal
-    draw of the weight measurement at lift-off; ``seed`` names the noise streams.
+    ``number`` is each episode's 0-based number in the run; ``cof`` the static CoF mu_s and
+    ``kinetic_ratio`` mu_k / mu_s; ``bump_gf`` is 0 in an episode without a bump and
+    ``friction_loss_fraction`` 0 in one without a friction loss; ``weight_noise`` is the standard
+    normal draw of the weight measurement at lift-off; ``seed`` names the noise streams.
     """
 
     seed: int
     number: np.ndarray
     weight_gf: np.ndarray
     cof: np.ndarray
-    crush_ratio: np.ndarray
+    kinetic_ratio: np.ndarray
+    crush_gf: np.ndarray
+    fragile: np.ndarray
     move_distance_m: np.ndarray
     move_duration_s: np.ndarray
-    cof_drop_fraction: np.ndarray
-    cof_drop_time_s: np.ndarray
+    bump_gf: np.ndarray
+    bump_time_s: np.ndarray
+    bump_duration_s: np.ndarray
+    friction_loss_fraction: np.ndarray
+    friction_loss_time_s: np.ndarray
+    slip_latency_s: np.ndarray
     weight_noise: np.ndarray
 
     @property
@@ -55,24 +64,40 @@ class Episodes:
 
     @property
     def slip_grip_gf(self) -> np.ndarray:
-        """The grip at which the object just slips at rest, W / (2 mu) (eq. 3)."""
+        """The grip at which the object just slips at rest, W / (2 mu_s) (eq. 3)."""
         return slip_grip_force_gf(self.weight_gf, self.cof)
 
     @property
-    def crush_gf(self) -> np.ndarray:
-        """The largest grip the object tolerates."""
-        return self.crush_ratio * self.slip_grip_gf
+    def peak_acceleration_g(self) -> np.ndarray:
+        """The carry's largest upward acceleration, in g (transport.py)."""
+        return peak_acceleration_g(self.move_distance_m, self.move_duration_s)
+
+
+DRAWN = ("weight_gf", "cof", "kinetic_ratio", "move_distance_m", "move_duration_s", "bump_gf", "bump_time_s")
+DRAWN += ("bump_duration_s", "friction_loss_fraction", "friction_loss_time_s", "slip_latency_s")
 
 
 def draw_block(scenario: Scenario, seed: int, block: int) -> Episodes:
-    """The BLOCK_EPISODES episodes of one block, each parameter drawn in the Scenario's order."""
+    """The BLOCK_EPISODES episodes of one block, every parameter drawn in a fixed order (and every
+    one, used or not, so that changing one parameter moves no other's draws)."""
     rng = _generator(seed, block, OBJECT_STREAM)
     size = BLOCK_EPISODES
-    names = ("weight_gf", "cof", "crush_ratio", "move_distance_m", "move_duration_s")
-    names += ("cof_drop_fraction", "cof_drop_time_s")
-    drawn = {name: getattr(scenario, name).sample(rng, size) for name in names}
+    drawn = {name: getattr(scenario, name).sample(rng, size) for name in DRAWN}
+    sturdy, delicate = scenario.crush_gf.sample(rng, size), scenario.fragile_crush_gf.sample(rng, size)
+    fragile = rng.random(size) < scenario.fragile_fraction
+    bumped = rng.random(size) < scenario.bump_probability
+    slippery = rng.random(size) < scenario.friction_loss_probability
+    drawn["bump_gf"] = np.where(bumped, drawn["bump_gf"], 0.0)
+    drawn["friction_loss_fraction"] = np.where(slippery, drawn["friction_loss_fraction"], 0.0)
     number = np.arange(block * size, (block + 1) * size)
-    return Episodes(seed=seed, number=number, weight_noise=rng.standard_normal(size), **drawn)
+    return Episodes(
+        seed=seed,
+        number=number,
+        crush_gf=np.where(fragile, delicate, sturdy),
+        fragile=fragile,
+        weight_noise=rng.standard_normal(size),
+        **drawn,
+    )
 
 
 def draw_episodes(scenario: Scenario, seed: int, start: int, stop: int) -> Episodes:
@@ -86,38 +111,29 @@ def draw_episodes(scenario: Scenario, seed: int, start: int, stop: int) -> Episo
     return episodes.take(slice(start - first * BLOCK_EPISODES, stop - first * BLOCK_EPISODES))
 
 
+def hold_end_ms(episodes: Episodes, scenario: Scenario) -> np.ndarray:
+    """When the hold ends, in whole ms of the slip sensor after lift-off: the move, then
+    ``hold_s`` still, rounded up."""
+    end = (episodes.move_duration_s + scenario.hold_s) / SENSOR_STEP_S
+    return np.ceil(np.round(end, 6)).astype(np.int64)
+
+
 def hold_end_s(episodes: Episodes, scenario: Scenario) -> np.ndarray:
-    """When the hold ends, counted from lift-off: the move, then ``hold_s`` still."""
-    return episodes.move_duration_s + scenario.hold_s
+    return hold_end_ms(episodes, scenario) * SENSOR_STEP_S
 
 
-def friction_drops(episodes: Episodes, scenario: Scenario) -> np.ndarray:
-    """Whether mu falls before the hold ends."""
-    return (episodes.cof_drop_fraction > 0) & (episodes.cof_drop_time_s <= hold_end_s(episodes, scenario))
+def latency_ms(episodes: Episodes) -> np.ndarray:
+    """The slip sensor's latency in whole ms (its readings come every ms)."""
+    return np.rint(episodes.slip_latency_s / SENSOR_STEP_S).astype(np.int64)
 
 
-def required_grip_gf(episodes: Episodes, scenario: Scenario) -> np.ndarray:
-    """The least constant grip that holds the object through the hold: the oracle's.
-
-    max over the hold of W (1 + a(t) / g) / (2 mu(t)): the slip grip times the largest load
-    factor before the friction falls, or after it over (1 - the drop fraction).
-    """
-    end = hold_end_s(episodes, scenario)
-    drops = friction_drops(episodes, scenario)
-    distance, duration = episodes.move_distance_m, episodes.move_duration_s
-    before = peak_load_factor(distance, duration, 0.0, np.where(drops, episodes.cof_drop_time_s, end))
-    after = peak_load_factor(distance, duration, np.minimum(episodes.cof_drop_time_s, end), end)
-    after = np.where(drops, after / (1.0 - episodes.cof_drop_fraction), 0.0)
-    return episodes.slip_grip_gf * np.maximum(before, after)
-
-
-def feasible(episodes: Episodes, scenario: Scenario) -> np.ndarray:
-    """Whether some constant grip within the hand's limit holds the object without crushing it."""
-    return required_grip_gf(episodes, scenario) <= np.minimum(episodes.crush_gf, scenario.grip_limit_gf)
+def hold_steps_ms(scenario: Scenario) -> int:
+    """The hold's control step in ms of the slip sensor."""
+    return int(round(scenario.hold_step_s / SENSOR_STEP_S))
 
 
 class StepNoise:
-    """Standard normal sensor-noise draws, two per episode and control step (Ft, Fn).
+    """Standard normal sensor-noise draws, two per episode and lift control step (Ft, Fn).
 
     Step k of an episode is row (its place in the block) of the k-th (BLOCK_EPISODES, 2) draw of
     its block's noise stream; a block is drawn whole while any of its episodes is still active.
@@ -145,3 +161,8 @@ def measured(force_gf: np.ndarray, draws: np.ndarray, scenario: Scenario) -> np.
     """A force as the hand's sensor reads it: the true force plus a normal error of standard
     deviation ``noise_relative`` x force + ``noise_gf`` (a sensor's "2 % + 2 gf")."""
     return force_gf * (1.0 + scenario.noise_relative * draws) + scenario.noise_gf * draws
+
+
+def lift_steps(scenario: Scenario) -> int:
+    """The lift's control steps before ``max_time_s``."""
+    return int(math.floor(scenario.max_time_s / scenario.step_s + 1e-9))

@@ -1,15 +1,14 @@
-"""The benchmark's task model as parameters: what objects are lifted, how the hand measures, how
-the object is moved and how its friction changes (``smds benchmark --scenario NAME|FILE``).
+"""The benchmark's task model as parameters: what objects are lifted, how the hand senses and
+moves, and what happens to the object while it is held (``smds benchmark --scenario NAME|FILE``).
 
-A scenario file is JSON: ``name`` and ``description`` (text) and any of the parameters below;
-a parameter left out keeps its value in ``gentle``, the default. A random parameter is a number
-(a constant) or ``{"uniform": [low, high]}``, ``{"log_uniform": [low, high]}`` or
-``{"constant": value}``. The named scenarios are the files in ``datasets/scenarios``.
+A scenario file is JSON: ``name`` and ``description`` (text) and any of the parameters below; a
+parameter left out keeps its value in the default scenario. A random parameter is a number (a
+constant) or ``{"uniform": [low, high]}``, ``{"log_uniform": [low, high]}`` or ``{"constant":
+value}``. The named scenarios are the files in ``datasets/scenarios``.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from dataclasses import dataclass, fields
@@ -19,14 +18,15 @@ from typing import Literal, get_args
 import numpy as np
 import pandas as pd
 
+from smds_cli.control.scenario_files import LongInteger, read_scenario_json, shown
 from smds_cli.control.transport import peak_acceleration_g
 from smds_cli.datasets import datasets_dir
 from smds_cli.errors import InputDataError
-from smds_cli.user_tables import check_regular_file
 
 DistributionKind = Literal["constant", "uniform", "log_uniform"]
-SCENARIO_NAMES = ("static", "gentle", "brisk")
-DEFAULT_SCENARIO = "gentle"
+SCENARIO_NAMES = ("static", "calm", "everyday", "rough")
+DEFAULT_SCENARIO = "everyday"
+SENSOR_STEP_S = 0.001  # the slip sensor's reading period (Romano et al.'s 1 kHz loop) and the slide's time step
 
 
 @dataclass(frozen=True)
@@ -62,56 +62,87 @@ def constant(value: float) -> Distribution:
 
 @dataclass(frozen=True)
 class Scenario:
-    """Every parameter of the task model (the README's "Benchmark" section describes it).
+    """Every parameter of the task model (docs/benchmark.md describes each).
 
-    Objects: ``weight_gf`` W, ``cof`` mu (static CoF), ``crush_ratio`` (the crush limit over the
-    slip grip W / 2 mu). Hand: ``grip_limit_gf`` (its own limit), ``initial_grip_gf``, ``step_s``
-    (control step), ``max_time_s`` (when it gives up lifting), sensor noise ``noise_relative`` + ``noise_gf`` (standard
-    deviations). Transport: a minimum-jerk vertical move of ``move_distance_m`` in
-    ``move_duration_s`` starting at lift-off, then ``hold_s`` still. Friction: mu falls by
-    ``cof_drop_fraction`` at ``cof_drop_time_s`` after lift-off (no effect after the hold ends).
+    Objects: weight W, static CoF mu_s (``cof``), ``kinetic_ratio`` mu_k / mu_s, crush limit
+    ``crush_gf``, or ``fragile_crush_gf`` for the ``fragile_fraction`` that are fragile. Hand: its
+    limit, the first grip, the lift's control step ``step_s`` (Figure 11) and ``max_time_s``, the
+    force sensors' noise (``noise_relative`` + ``noise_gf``), the actuator's ``grip_rate_gfs``, the
+    hold's control step ``hold_step_s``, and a slip sensor that reports a slide ``slip_latency_s``
+    late while it is faster than ``slip_speed_mm_s``; the object is dropped once it has slid
+    ``drop_slide_mm``. Task: a minimum-jerk vertical move from lift-off, then ``hold_s`` still; an
+    external load bump (with ``bump_probability``) of ``bump_gf`` at ``bump_time_s`` for
+    ``bump_duration_s``; a friction loss (with ``friction_loss_probability``) of
+    ``friction_loss_fraction`` at ``friction_loss_time_s``. Times are after lift-off.
     """
 
     name: str
     description: str
     weight_gf: Distribution
     cof: Distribution
-    crush_ratio: Distribution
+    kinetic_ratio: Distribution
+    crush_gf: Distribution
+    fragile_fraction: float
+    fragile_crush_gf: Distribution
     grip_limit_gf: float
     initial_grip_gf: float
     step_s: float
     max_time_s: float
     noise_relative: float
     noise_gf: float
+    grip_rate_gfs: float
+    hold_step_s: float
+    slip_latency_s: Distribution
+    slip_speed_mm_s: float
+    drop_slide_mm: float
     move_distance_m: Distribution
     move_duration_s: Distribution
     hold_s: float
-    cof_drop_fraction: Distribution
-    cof_drop_time_s: Distribution
+    bump_probability: float
+    bump_gf: Distribution
+    bump_time_s: Distribution
+    bump_duration_s: Distribution
+    friction_loss_probability: float
+    friction_loss_fraction: Distribution
+    friction_loss_time_s: Distribution
 
 
 TEXT_KEYS = ("name", "description")
 RANDOM_KEYS = tuple(f.name for f in fields(Scenario) if f.type == "Distribution")
 NUMBER_KEYS = tuple(f.name for f in fields(Scenario) if f.name not in TEXT_KEYS + RANDOM_KEYS)
 
-MAX_STEPS = 100_000  # control steps before the hand gives up: a bound on any episode's work
+MAX_STEPS = 100_000  # lift control steps before the hand gives up: a bound on any episode's work
+MAX_HOLD_S = 120.0  # the longest hold (move and stillness): a bound on the hold's work
 
 # key: (lowest, highest, lowest allowed itself, highest allowed itself, what is expected)
 LIMITS: dict[str, tuple[float, float, bool, bool, str]] = {
-    "weight_gf": (0, math.inf, False, False, "positive weights"),
+    "weight_gf": (0, 1e6, False, True, "weights in (0, 1e6] gf"),
     "cof": (0, 2, False, True, "CoFs in (0, 2]"),
-    "crush_ratio": (1, math.inf, False, False, "ratios above 1 (a crush limit above the slip grip)"),
-    "grip_limit_gf": (0, math.inf, False, False, "a positive force"),
-    "initial_grip_gf": (0, math.inf, False, False, "a positive force"),
+    "kinetic_ratio": (0, 1, False, True, "ratios mu_k / mu_s in (0, 1]"),
+    "crush_gf": (0, 1e7, False, True, "crush limits in (0, 1e7] gf"),
+    "fragile_fraction": (0, 1, True, True, "a probability in [0, 1]"),
+    "fragile_crush_gf": (0, 1e7, False, True, "crush limits in (0, 1e7] gf"),
+    "grip_limit_gf": (0, 1e7, False, True, "a force in (0, 1e7] gf"),
+    "initial_grip_gf": (0, 1e7, False, True, "a force in (0, 1e7] gf"),
     "step_s": (0.001, 10, True, True, "a control step from 0.001 to 10 s"),
     "max_time_s": (0, 3600, False, True, "a positive time up to 3600 s"),
-    "noise_relative": (0, math.inf, True, False, "a fraction of at least 0"),
-    "noise_gf": (0, math.inf, True, False, "a force of at least 0"),
-    "move_distance_m": (0, math.inf, True, False, "distances of at least 0"),
-    "move_duration_s": (0, math.inf, False, False, "positive durations"),
-    "hold_s": (0, math.inf, True, False, "a time of at least 0"),
-    "cof_drop_fraction": (0, 1, True, False, "fractions in [0, 1)"),
-    "cof_drop_time_s": (0, math.inf, True, False, "times of at least 0"),
+    "noise_relative": (0, 1, True, True, "a fraction in [0, 1]"),
+    "noise_gf": (0, 1e6, True, True, "a force in [0, 1e6] gf"),
+    "grip_rate_gfs": (0, 1e9, False, True, "a rate in (0, 1e9] gf/s"),
+    "hold_step_s": (0.001, 1, True, True, "a control step from 0.001 to 1 s in whole ms"),
+    "slip_latency_s": (0, 0.5, True, True, "latencies in [0, 0.5] s"),
+    "slip_speed_mm_s": (0, 1e6, True, True, "a speed in [0, 1e6] mm/s"),
+    "drop_slide_mm": (0, 1e4, False, True, "a slide in (0, 1e4] mm"),
+    "move_distance_m": (0, 100, True, True, "distances in [0, 100] m"),
+    "move_duration_s": (0, 60, False, True, "durations in (0, 60] s"),
+    "hold_s": (0, 60, True, True, "a time in [0, 60] s"),
+    "bump_probability": (0, 1, True, True, "a probability in [0, 1]"),
+    "bump_gf": (0, 1e6, True, True, "loads in [0, 1e6] gf"),
+    "bump_time_s": (0, MAX_HOLD_S, True, True, f"times in [0, {MAX_HOLD_S:g}] s"),
+    "bump_duration_s": (0, MAX_HOLD_S, False, True, f"durations in (0, {MAX_HOLD_S:g}] s"),
+    "friction_loss_probability": (0, 1, True, True, "a probability in [0, 1]"),
+    "friction_loss_fraction": (0, 1, True, False, "fractions in [0, 1)"),
+    "friction_loss_time_s": (0, MAX_HOLD_S, True, True, f"times in [0, {MAX_HOLD_S:g}] s"),
 }
 
 
@@ -124,7 +155,7 @@ def _within(value: float, key: str) -> bool:
 
 def _number(value: object, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputDataError(f"{where}: expected a number, but got {json.dumps(value)}")
+        raise InputDataError(f"{where}: expected a number, but got {shown(value)}")
     return float(value)
 
 
@@ -135,13 +166,13 @@ def parse_distribution(value: object, where: str) -> Distribution:
     kinds = get_args(DistributionKind)
     if len(value) != 1 or next(iter(value)) not in kinds:
         raise InputDataError(
-            f"{where}: expected a number or one of {', '.join(kinds)} with its parameters, but got {json.dumps(value)}"
+            f"{where}: expected a number or one of {', '.join(kinds)} with its parameters, but got {shown(value)}"
         )
     kind, parameters = next(iter(value.items()))
     if kind == "constant":
         return constant(_number(parameters, where))
     if not isinstance(parameters, list) or len(parameters) != 2:
-        raise InputDataError(f"{where}: {kind} needs its parameters [low, high], but got {json.dumps(parameters)}")
+        raise InputDataError(f"{where}: {kind} needs its parameters [low, high], but got {shown(parameters)}")
     low, high = (_number(p, where) for p in parameters)
     if not low <= high:
         raise InputDataError(f"{where}: {kind} needs low <= high, but got [{low:g}, {high:g}]")
@@ -152,9 +183,11 @@ def parse_distribution(value: object, where: str) -> Distribution:
 
 def _checked(key: str, value: object, source: str) -> object:
     where = f"{source}: key {key!r}"
+    if isinstance(value, LongInteger):
+        raise InputDataError(f"{where}: expected a number, but got {value!r}")
     if key in TEXT_KEYS:
         if not isinstance(value, str):
-            raise InputDataError(f"{where}: expected text, but got {json.dumps(value)}")
+            raise InputDataError(f"{where}: expected text, but got {shown(value)}")
         return value
     if key in RANDOM_KEYS:
         parsed = parse_distribution(value, where)
@@ -168,21 +201,8 @@ def _checked(key: str, value: object, source: str) -> object:
     return parsed
 
 
-def scenario_from_dict(data: dict, source: str = "scenario", base: Scenario | None = None) -> Scenario:
-    """A checked scenario from a file's parsed JSON; keys left out keep ``base``'s values."""
-    if not isinstance(data, dict):
-        raise InputDataError(f"{source}: expected a JSON object of scenario parameters")
-    known = TEXT_KEYS + RANDOM_KEYS + NUMBER_KEYS
-    unknown = [key for key in data if key not in known]
-    if unknown:
-        raise InputDataError(f"{source}: unknown key {unknown[0]!r} (expected some of {', '.join(known)})")
-    values = {key: _checked(key, value, source) for key, value in data.items()}
-    if base is None:
-        missing = [key for key in known if key not in values]
-        if missing:
-            raise InputDataError(f"{source}: missing key(s) {', '.join(missing)}")
-    else:
-        values = {**{f.name: getattr(base, f.name) for f in fields(Scenario)}, **values}
+def _check_together(values: dict, source: str) -> None:
+    """The checks that involve two parameters."""
     if values["initial_grip_gf"] > values["grip_limit_gf"]:
         raise InputDataError(
             f"{source}: key 'initial_grip_gf': expected at most grip_limit_gf ({values['grip_limit_gf']:g}), "
@@ -194,6 +214,30 @@ def scenario_from_dict(data: dict, source: str = "scenario", base: Scenario | No
             f"{source}: key 'max_time_s': at most {MAX_STEPS} control steps of step_s "
             f"({values['step_s']:g} s), but {values['max_time_s']:g} s makes {steps:.0f}"
         )
+    sensor_steps = values["hold_step_s"] / SENSOR_STEP_S
+    if abs(sensor_steps - round(sensor_steps)) > 1e-9:
+        raise InputDataError(
+            f"{source}: key 'hold_step_s': expected a whole number of ms (the slip sensor's period), "
+            f"but got {values['hold_step_s']:g}"
+        )
+
+
+def scenario_from_dict(data: object, source: str = "scenario", base: Scenario | None = None) -> Scenario:
+    """A checked scenario from a file's parsed JSON; keys left out keep ``base``'s values."""
+    if not isinstance(data, dict):
+        raise InputDataError(f"{source}: expected a JSON object of scenario parameters")
+    known = TEXT_KEYS + RANDOM_KEYS + NUMBER_KEYS
+    unknown = [key for key in data if key not in known]
+    if unknown:
+        raise InputDataError(f"{source}: unknown key {shown(unknown[0])} (expected some of {', '.join(known)})")
+    values = {key: _checked(key, value, source) for key, value in data.items()}
+    if base is None:
+        missing = [key for key in known if key not in values]
+        if missing:
+            raise InputDataError(f"{source}: missing key(s) {', '.join(missing)}")
+    else:
+        values = {**{f.name: getattr(base, f.name) for f in fields(Scenario)}, **values}
+    _check_together(values, source)
     return Scenario(**values)
 
 
@@ -202,35 +246,25 @@ def override(scenario: Scenario, source: str, **values: object) -> Scenario:
     return scenario_from_dict(values, source, base=scenario)
 
 
-def _read_json(path: Path) -> dict:
-    check_regular_file(path, InputDataError, "scenario file")
-    try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputDataError(f"{path}: no such file") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as problem:
-        raise InputDataError(f"{path}: not a JSON scenario file ({problem})") from None
-
-
 def scenario_path(name: str) -> Path:
     return datasets_dir() / "scenarios" / f"{name}.json"
 
 
 def load_scenario(name_or_path: str | os.PathLike = DEFAULT_SCENARIO) -> Scenario:
-    """A named scenario (static, gentle, brisk) or a scenario file, checked.
+    """A named scenario (SCENARIO_NAMES) or a scenario file, checked.
 
-    A file may give only some parameters; the others are ``gentle``'s (its name defaults to the
-    file's stem).
+    A file may give only some parameters; the others are the default scenario's (its name
+    defaults to the file's stem).
     """
     text = str(name_or_path)
     if text in SCENARIO_NAMES:
         path = scenario_path(text)
-        return scenario_from_dict(_read_json(path), str(path))
+        return scenario_from_dict(read_scenario_json(path), str(path))
     path = Path(text)
     if path.suffix.lower() != ".json":
         raise InputDataError(f"unknown scenario {text!r}: expected one of {', '.join(SCENARIO_NAMES)} or a .json file")
-    data = _read_json(path)
-    if isinstance(data, dict):  # a file's own name and words, not gentle's
+    data = read_scenario_json(path)
+    if isinstance(data, dict):  # a file's own name and words, not the default's
         data = {"name": path.stem, "description": f"{path.name}, {DEFAULT_SCENARIO} for what it leaves out", **data}
     return scenario_from_dict(data, text, base=load_scenario(DEFAULT_SCENARIO))
 
@@ -241,8 +275,9 @@ def scenario_parameters(scenario: Scenario) -> pd.DataFrame:
     for field in fields(Scenario)[2:]:
         value = getattr(scenario, field.name)
         rows.append((field.name, value.describe() if isinstance(value, Distribution) else f"{value:g}"))
-    move = (scenario.move_distance_m.high, scenario.move_duration_s.low)
-    rows.append(("peak_acceleration_g (largest move)", f"{peak_acceleration_g(*move):.3f}"))
+    low = peak_acceleration_g(scenario.move_distance_m.low, scenario.move_duration_s.high)
+    high = peak_acceleration_g(scenario.move_distance_m.high, scenario.move_duration_s.low)
+    rows.append(("peak_acceleration_g (the move's range)", f"{low:.3f}-{high:.3f}"))
     return pd.DataFrame(rows, columns=["parameter", "value"])
 
 

@@ -1,153 +1,135 @@
-"""One controller on many episodes: grasp, lift-off and the grip held afterwards.
-
-Margin policies run the paper's loop (Figure 11) on every active episode at once; ``reactive``
-and ``oracle`` have closed forms. The hold itself needs no time steps: a grip held constant
-drops the object exactly when it is below the least grip that holds (episodes.required_grip_gf).
+"""One controller on many episodes: the lift (grasping.py), then the hold (hold.py), and what
+became of each episode: lifted or not, dropped or crushed, why and when, and what grip it cost.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
-from smds_cli.control.controllers import Controller, MarginPolicy, Oracle, Reactive
-from smds_cli.control.episodes import Episodes, StepNoise, measured, required_grip_gf
+from smds_cli.control.controllers import Controller, MarginController, MarginPolicy, Oracle, Reactive
+from smds_cli.control.episodes import Episodes
+from smds_cli.control.grasping import Liftoff, margin_liftoff, oracle_liftoff, reactive_liftoff, run_loop
+from smds_cli.control.hold import HoldOutcome, HoldPlan, hold_grid, run_hold
+from smds_cli.control.loads import CAUSES, required_grip_gf
 from smds_cli.control.scenarios import Scenario
-from smds_cli.trials.margins import tangential_force_gf
 
 TRACE_COLUMNS = ["episode", "step", "time_s", "ft_gf", "fn_gf", "sm_gf"]
-REACTIVE_TICK_S = 0.001  # the reactive loop's period (Romano et al.: 1 kHz); its steps count these
+NO_FAILURE = "none"
 
 
 @dataclass(frozen=True)
 class Outcome:
-    """What a controller did in each episode: ``lifted``; ``liftoff_s`` and ``steps`` (control
-    steps to lift-off, or to giving up); the grip at lift-off, the grip held after it, and the
-    largest grip at any instant (gf). Missing values are NaN."""
+    """What a controller did in each episode. The lift: ``lifted``, ``liftoff_s`` and ``steps``,
+    the grip at lift-off and the hold's first command. The hold: the mean grip held, the slide
+    (mm) and when it began. The whole episode: the largest grip and the grip's time integral
+    (gf s); ``dropped`` (never lifted counts as dropped), ``crushed``, the first failure's
+    ``cause`` (loads.CAUSES, or "none") and time. Times from the grasp's start; missing: NaN."""
 
     lifted: np.ndarray
     liftoff_s: np.ndarray
     steps: np.ndarray
     liftoff_grip_gf: np.ndarray
+    command_gf: np.ndarray
     held_grip_gf: np.ndarray
-    max_grip_gf: np.ndarray
+    slide_mm: np.ndarray
+    slip_s: np.ndarray
+    peak_grip_gf: np.ndarray
+    grip_impulse_gfs: np.ndarray
+    dropped: np.ndarray
+    crushed: np.ndarray
+    cause: np.ndarray
+    failure_s: np.ndarray
 
 
-@dataclass
-class _Grasp:
-    """The loop's state, one entry per episode."""
-
-    grip: np.ndarray
-    peak: np.ndarray
-    steps: np.ndarray
-    lifted: np.ndarray
-    liftoff_s: np.ndarray
-    last_ft: np.ndarray
-    last_fn: np.ndarray
+def _spread(values: np.ndarray, where: np.ndarray, size: int, fill: object = np.nan) -> np.ndarray:
+    """Values of the lifted episodes put back among all (``fill`` for the others)."""
+    out = np.full(size, fill, dtype=np.asarray(values).dtype)
+    out[where] = values
+    return out
 
 
-def _grasp(policy: MarginPolicy, episodes: Episodes, scenario: Scenario, trace: list | None = None) -> _Grasp:
-    """The paper's loop (Figure 11) for every episode until it lifts or gives up.
-
-    1. The grip starts at ``initial_grip_gf``; an object it already holds lifts at t = 0.
-    2. Step k (t = k step_s), for every episode still on the table: the object slips, so the
-       fingers carry Ft = 2 mu Fn (eq. 6); the hand reads Ft and Fn with noise; the policy's
-       margin at the readings is added to the grip (kept within [0, grip_limit_gf]).
-    3. The object lifts at the first step whose grip reaches W / (2 mu); an episode gives up
-       when its grip is at the hand's limit without lifting, or at ``max_time_s``.
-    """
-    n, weight, cof = episodes.size, episodes.weight_gf, episodes.cof
-    grip = np.full(n, scenario.initial_grip_gf)
-    lifted = tangential_force_gf(grip, cof) >= weight
-    state = _Grasp(grip, grip.copy(), np.zeros(n, int), lifted, np.where(lifted, 0.0, np.nan), *np.full((2, n), np.nan))
-    active = ~lifted
-    noise = StepNoise(episodes)
-    for step in range(1, int(scenario.max_time_s / scenario.step_s + 1e-9) + 1):
-        index = np.flatnonzero(active)
-        if index.size == 0:
-            break
-        draws = noise.draw(index)
-        fn = state.grip[index]
-        ft_read = measured(tangential_force_gf(fn, cof[index]), draws[:, 0], scenario)
-        fn_read = measured(fn, draws[:, 1], scenario)
-        margin = policy.margin_gf(ft_read, fn_read)
-        new = np.clip(fn + margin, 0.0, scenario.grip_limit_gf)
-        if trace is not None:
-            trace.append((episodes.number[index], step, step * scenario.step_s, ft_read, fn_read, margin))
-        state.grip[index], state.peak[index] = new, np.maximum(state.peak[index], new)
-        state.last_ft[index], state.last_fn[index], state.steps[index] = ft_read, fn_read, step
-        up = tangential_force_gf(new, cof[index]) >= weight[index]
-        state.lifted[index[up]], state.liftoff_s[index[up]] = True, round(step * scenario.step_s, 10)
-        active[index[up | (new >= scenario.grip_limit_gf)]] = False
-    return state
+def _failure(lift: Liftoff, drop_s: np.ndarray, drop_cause: np.ndarray, crush_s: np.ndarray):
+    """The first failure's cause and time: never lifted (when the hand gave up), crushed, or the
+    cause of the slide that dropped the object, whichever came first."""
+    drop_at = np.where(lift.lifted, drop_s, lift.end_s)
+    drop_code = np.where(lift.lifted, drop_cause, CAUSES.index("never_lifted"))
+    crush_first = ~np.isnan(crush_s) & ~(drop_at < crush_s)
+    code = np.where(crush_first, CAUSES.index("crushed"), np.where(np.isnan(drop_at), -1, drop_code))
+    names = np.array([*CAUSES, NO_FAILURE], dtype=object)
+    return names[code], np.where(crush_first, crush_s, drop_at)
 
 
-def _margin_outcome(policy: MarginPolicy, episodes: Episodes, scenario: Scenario) -> Outcome:
-    """The loop, then the hold grip: at lift-off the hand reads the weight it now carries and
-    estimates the slip grip as that weight over twice the friction of the last slip point,
-    W_read Fn_read / Ft_read (eq. 6); the policy's margin there (the lifting derivation of
-    Figure 14) is added to the estimate. Without a slip point (lifted at once) the grip stays."""
-    state = _grasp(policy, episodes, scenario)
-    weight_read = measured(episodes.weight_gf, episodes.weight_noise, scenario)
-    seen = state.last_ft > 0
-    slip_estimate = np.where(seen, weight_read * state.last_fn / np.where(seen, state.last_ft, 1.0), state.grip)
-    margin = np.where(seen, policy.margin_gf(weight_read, slip_estimate), 0.0)
-    held = np.where(state.lifted, np.clip(slip_estimate + margin, 0.0, scenario.grip_limit_gf), np.nan)
-    liftoff_grip = np.where(state.lifted, state.grip, np.nan)
-    return Outcome(state.lifted, state.liftoff_s, state.steps, liftoff_grip, held, np.fmax(state.peak, held))
+def combine(lift: Liftoff, hold: HoldOutcome, crush_gf: np.ndarray) -> Outcome:
+    """The lift and the hold (of the lifted episodes) as one Outcome."""
+    n, up = lift.lifted.size, lift.lifted
+    start = lift.liftoff_s[up]
+    slip_s, hold_drop = _spread(start + hold.slip_s, up, n), _spread(start + hold.drop_s, up, n)
+    hold_crush = _spread(start + hold.crush_s, up, n)
+    crush_s = np.where(np.isnan(lift.crush_s), hold_crush, lift.crush_s)
+    cause, failure_s = _failure(lift, hold_drop, _spread(hold.cause, up, n, -1), crush_s)
+    peak = np.fmax(lift.peak_grip_gf, _spread(hold.peak_grip_gf, up, n))
+    impulse = lift.impulse_gfs + _spread(hold.impulse_gfs, up, n, 0.0)
+    return Outcome(
+        lifted=up,
+        liftoff_s=lift.liftoff_s,
+        steps=lift.steps,
+        liftoff_grip_gf=lift.liftoff_grip_gf,
+        command_gf=lift.command_gf,
+        held_grip_gf=_spread(hold.mean_grip_gf, up, n),
+        slide_mm=_spread(hold.slide_mm, up, n),
+        slip_s=slip_s,
+        peak_grip_gf=peak,
+        grip_impulse_gfs=impulse,
+        dropped=~up | _spread(hold.dropped, up, n, False),
+        crushed=peak > crush_gf,
+        cause=cause,
+        failure_s=failure_s,
+    )
 
 
-def _reactive_outcome(controller: Reactive, episodes: Episodes, scenario: Scenario) -> Outcome:
-    """The grip grows as initial x exp(gain t) while the object slips, reaches the slip grip at
-    lift-off, and goes on growing for the detection latency: held = slip grip x exp(gain
-    latency), within the hand's limit. It gives up at the limit or at max_time_s."""
-    slip, start, limit = episodes.slip_grip_gf, scenario.initial_grip_gf, scenario.grip_limit_gf
-    ratio = np.maximum(slip / start, 1.0)
-    liftoff_s = np.log(ratio) / controller.gain_per_s
-    lifted = (slip <= limit) & (liftoff_s <= scenario.max_time_s)
-    grown = np.where(slip > start, slip * np.exp(controller.gain_per_s * controller.latency_s), start)
-    held = np.where(lifted, np.minimum(grown, limit), np.nan)
-    liftoff_grip = np.where(lifted, np.maximum(slip, start), np.nan)
-    at_limit_s = math.log(limit / start) / controller.gain_per_s
-    given_up_s = min(scenario.max_time_s, at_limit_s)
-    given_up_at = limit if given_up_s == at_limit_s else start * math.exp(controller.gain_per_s * given_up_s)
-    peak = np.where(lifted, held, given_up_at)
-    steps = np.ceil(np.round(np.where(lifted, liftoff_s, given_up_s) / REACTIVE_TICK_S, 9)).astype(int)
-    return Outcome(lifted, np.where(lifted, liftoff_s, np.nan), steps, liftoff_grip, held, np.maximum(peak, start))
-
-
-def _oracle_outcome(episodes: Episodes, scenario: Scenario) -> Outcome:
-    """At the first step the grip becomes the least that holds (within the hand's limit)."""
-    held = np.minimum(required_grip_gf(episodes, scenario), scenario.grip_limit_gf)
-    lifted = episodes.slip_grip_gf <= scenario.grip_limit_gf  # held >= the slip grip, by construction
-    at_once = tangential_force_gf(scenario.initial_grip_gf, episodes.cof) >= episodes.weight_gf
-    liftoff_s = np.where(lifted, np.where(at_once, 0.0, scenario.step_s), np.nan)
-    steps = np.where(at_once, 0, 1)
-    peak = np.maximum(scenario.initial_grip_gf, np.where(lifted, held, scenario.grip_limit_gf))
-    held = np.where(lifted, held, np.nan)
-    return Outcome(lifted, liftoff_s, steps, held, held, peak)
-
-
-def simulate(controller: Controller, episodes: Episodes, scenario: Scenario) -> Outcome:
-    """What ``controller`` does in every one of ``episodes``."""
-    if isinstance(controller, Reactive):
-        return _reactive_outcome(controller, episodes, scenario)
+def _liftoff(controller: Controller, episodes: Episodes, scenario: Scenario, required: np.ndarray, cache: dict):
     if isinstance(controller, Oracle):
-        return _oracle_outcome(episodes, scenario)
-    return _margin_outcome(controller, episodes, scenario)
+        return oracle_liftoff(episodes, scenario, required)
+    if isinstance(controller, Reactive):
+        return reactive_liftoff(controller, episodes, scenario)
+    key = (type(controller.policy).__name__, controller.policy.label, getattr(controller.policy, "output", None))
+    if key not in cache:
+        cache[key] = margin_liftoff(controller.policy, episodes, scenario)
+    return cache[key]
 
 
-def grasp_trace(policy: MarginPolicy, episodes: Episodes, scenario: Scenario) -> pd.DataFrame:
-    """Every step of the loop as the hand saw it (columns TRACE_COLUMNS; Table 6's layout):
+def hold_plan(controller: Controller, lift: Liftoff, scenario: Scenario) -> HoldPlan:
+    """What the hold starts from for the lifted episodes, and the servo it runs."""
+    up = lift.lifted
+    servo = None if isinstance(controller, Oracle) else controller.servo
+    gain = None if servo is None else servo.gain_per_s
+    return HoldPlan(lift.liftoff_grip_gf[up], lift.command_gf[up], gain, isinstance(controller, Reactive), scenario.grip_rate_gfs)
+
+
+def simulate(controller: Controller, episodes: Episodes, scenario: Scenario, shared: dict | None = None) -> Outcome:
+    """What ``controller`` does in every one of ``episodes``. ``shared`` keeps what every
+    controller on the same episodes can reuse: the least holding grip, the hold's grid, the paper
+    loop's lift per margin policy (paper and hybrid:paper lift alike)."""
+    shared = {} if shared is None else shared
+    if "grid" not in shared:
+        shared["required"], shared["grid"] = required_grip_gf(episodes, scenario), hold_grid(episodes, scenario)
+    lift = _liftoff(controller, episodes, scenario, shared["required"], shared)
+    up = np.flatnonzero(lift.lifted)
+    hold = run_hold(episodes.take(up), scenario, hold_plan(controller, lift, scenario), shared["grid"].take(up))
+    return combine(lift, hold, episodes.crush_gf)
+
+
+def grasp_trace(policy: MarginPolicy | MarginController, episodes: Episodes, scenario: Scenario) -> pd.DataFrame:
+    """Every step of the lift's loop as the hand saw it (columns TRACE_COLUMNS; Table 6's layout):
     the readings Ft and Fn and the margin the policy added."""
     trace: list = []
-    _grasp(policy, episodes, scenario, trace)
+    run_loop(policy.policy if isinstance(policy, MarginController) else policy, episodes, scenario, trace)
     frames = [
         pd.DataFrame(dict(zip(TRACE_COLUMNS, (number, step, round(time_s, 10), ft, fn, sm))))
         for number, step, time_s, ft, fn, sm in trace
     ]
-    table = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=TRACE_COLUMNS)
+    table = pd.DataFrame(columns=TRACE_COLUMNS) if not frames else pd.concat(frames, ignore_index=True)
     return table.sort_values(["episode", "step"], kind="stable").reset_index(drop=True)

@@ -1,5 +1,7 @@
 """The benchmark's figures (``smds plot benchmark``): the trade-off between dropping and gripping
-hard, and drop and crush rates against the CoF. Each function draws on the Axes it is given (a new
+hard, and the drop rate against the friction loss's size, the carry's peak acceleration and the
+CoF band, each rate with its 95 % interval. Every controller keeps one colour in every panel and
+every line drawn has its legend entry. Each function draws on the Axes it is given (a new
 figure's when None) and returns them; nothing is shown or saved."""
 
 from __future__ import annotations
@@ -9,16 +11,30 @@ from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
+from matplotlib import colormaps
 from matplotlib.figure import Figure
 
-MARKERS = ["D", "^", "v", "P", "X", "*", "h", "<", ">"]  # points that coincide stay visible
 FIXED = re.compile(r"^fixed:(?P<k>[0-9.eE+-]+)$")
+CURVE_COLOUR = "black"
+MARKERS = ("o", "D", "^", "v", "s", "P", "X", "*", "h", "<", ">", "p")  # marks that coincide stay visible
+TITLES = {"friction_loss": "friction lost", "peak_acceleration": "carry's peak acceleration", "cof_band": "CoF"}
+PANELS = {
+    "friction_loss": ("Friction lost (share of mu)", False),
+    "peak_acceleration": ("Carry's peak acceleration (g)", False),
+    "cof_band": ("CoF band (centre)", True),
+}
 
 
 def _axes(ax, size=(6.4, 4.4)):
     if ax is not None:
         return ax
     return Figure(figsize=size, layout="constrained").add_subplot()
+
+
+def controller_styles(labels: Sequence[str]) -> dict[str, tuple[tuple, str]]:
+    """One colour and one marker per controller, the same in every panel (tab10, then tab20)."""
+    palette = colormaps["tab10" if len(labels) <= 10 else "tab20"]
+    return {label: (palette(k % palette.N), MARKERS[k % len(MARKERS)]) for k, label in enumerate(labels)}
 
 
 def fixed_margins(summary: pd.DataFrame) -> pd.DataFrame:
@@ -28,56 +44,80 @@ def fixed_margins(summary: pd.DataFrame) -> pd.DataFrame:
     return rows.sort_values("k")
 
 
-def plot_tradeoff(summary: pd.DataFrame, ax=None):
-    """Drop rate against mean excess grip over the oracle, one mark per controller; the fixed:K
-    margins join into a curve (with their crush rate dashed), the price of holding on."""
+def _errors(rows: pd.DataFrame, rate: str) -> np.ndarray:
+    """The Wilson interval as error bar lengths below and above the rate, in %."""
+    centre = rows[f"{rate}_rate"].to_numpy(float)
+    low, high = rows[f"{rate}_rate_ci_low"].to_numpy(float), rows[f"{rate}_rate_ci_high"].to_numpy(float)
+    return 100 * np.vstack([np.maximum(centre - low, 0.0), np.maximum(high - centre, 0.0)])
+
+
+def plot_tradeoff(summary: pd.DataFrame, styles: dict[str, tuple[tuple, str]] | None = None, ax=None):
+    """Drop rate (with its interval) against the mean excess grip over the oracle: the fixed:K
+    margins as a curve (their crush rate dashed), every other controller as a point."""
     ax = _axes(ax)
+    styles = controller_styles(list(summary["controller"])) if styles is None else styles
     fixed = fixed_margins(summary)
     if not fixed.empty:
-        ax.plot(fixed["mean_excess_pct"], 100 * fixed["drop_rate"], "o-", color="0.35", label="fixed:K, dropped")
-        ax.plot(fixed["mean_excess_pct"], 100 * fixed["crush_rate"], "s--", color="0.6", label="fixed:K, crushed")
+        x = fixed["mean_excess_pct"]
+        ax.errorbar(x, 100 * fixed["drop_rate"], yerr=_errors(fixed, "drop"), fmt="o-", color=CURVE_COLOUR,
+                    markersize=3, capsize=2, label="fixed:K, dropped")  # fmt: skip
+        ax.plot(x, 100 * fixed["crush_rate"], "s--", color=CURVE_COLOUR, markersize=3, label="fixed:K, crushed")
         for row in fixed.itertuples():
-            point = (row.mean_excess_pct, 100 * row.drop_rate)
-            ax.annotate(f"{row.k:g}", point, xytext=(4, 4), textcoords="offset points", fontsize=7, color="0.35")
-    others = summary[~summary["controller"].isin(fixed["controller"])]
-    for row, marker in zip(others.itertuples(), MARKERS * len(others)):
-        ax.plot(row.mean_excess_pct, 100 * row.drop_rate, marker, markersize=8, label=f"{row.controller}, dropped")
-    ax.set_xlabel("Mean excess grip over the oracle (%)")
-    ax.set_ylabel("Episodes (%)")
-    ax.set_ylim(-3, 103)
+            ax.annotate(f"{row.k:g}", (row.mean_excess_pct, 100 * row.drop_rate), xytext=(3, 3),
+                        textcoords="offset points", fontsize=6, color=CURVE_COLOUR)  # fmt: skip
+    for row in summary.itertuples():
+        if row.controller in styles:
+            colour, marker = styles[row.controller]
+            errors = _errors(summary[summary["controller"] == row.controller], "drop")
+            ax.errorbar([row.mean_excess_pct], [100 * row.drop_rate], yerr=errors, fmt=marker, color=colour,
+                        markersize=6, capsize=3, label=str(row.controller))  # fmt: skip
+    ax.set_xlabel("Mean held grip over the oracle's (%)")
+    ax.set_ylabel("Feasible episodes dropped (%)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=6, loc="upper right", ncols=2)
     ax.set_title("Dropping against gripping hard")
     return ax
 
 
-def plot_rates_by_cof(bands: pd.DataFrame, controllers: Sequence[str] | None = None, ax=None):
-    """Drop rate (solid) and crush rate (dashed) per CoF band for each controller (default: all)."""
+def plot_group_rates(groups: pd.DataFrame, grouping: str, controllers: Sequence[str],
+                     styles: dict[str, tuple[tuple, str]] | None = None, ax=None):  # fmt: skip
+    """Drop rate (with its interval) per group of one grouping, one line per controller, at the
+    group's mean value (a CoF band at its centre)."""
     ax = _axes(ax)
-    chosen = list(dict.fromkeys(bands["controller"])) if controllers is None else list(controllers)
-    for label in chosen:
-        rows = bands[bands["controller"] == label].sort_values("cof_band")
-        (line,) = ax.plot(rows["cof_band"], 100 * rows["drop_rate"], "o-", label=label)
-        if np.nanmax(rows["crush_rate"].to_numpy(float), initial=0.0) > 0:
-            ax.plot(rows["cof_band"], 100 * rows["crush_rate"], "s--", color=line.get_color())
-    ax.set_xscale("log")
-    centres = sorted(dict.fromkeys(bands["cof_band"]))
-    ax.set_xticks(centres, [f"{c:g}" for c in centres])
-    ax.minorticks_off()
-    ax.set_xlabel("CoF band (centre)")
-    ax.set_ylabel("Dropped (solid), crushed (dashed) (%)")
+    styles = controller_styles(list(controllers)) if styles is None else styles
+    words, logarithmic = PANELS[grouping]
+    rows = groups[(groups["grouping"] == grouping) & (groups["feasible"] > 0)]
+    for label in controllers:
+        mine = rows[rows["controller"] == label].sort_values("high")
+        if mine.empty:
+            continue
+        colour, marker = styles[label]
+        x = mine["low"] if logarithmic else mine["x_mean"]
+        ax.errorbar(x, 100 * mine["drop_rate"], yerr=_errors(mine, "drop"), fmt=f"{marker}-", color=colour,
+                    markersize=4, capsize=2, label=label)  # fmt: skip
+    if logarithmic:
+        ax.set_xscale("log")
+        centres = sorted(dict.fromkeys(rows["low"]))
+        ax.set_xticks(centres, [f"{c:g}" for c in centres])
+        ax.minorticks_off()
+    ax.set_xlabel(words)
+    ax.set_ylabel("Feasible episodes dropped (%)")
     ax.set_ylim(-3, 103)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    ax.set_title("Drop and crush rates against the CoF")
+    ax.legend(fontsize=6, ncols=2)
+    ax.set_title(f"Drop rate against the {TITLES[grouping]}")
     return ax
 
 
-def plot_benchmark(summary: pd.DataFrame, bands: pd.DataFrame, controllers: Sequence[str] | None = None, axes=None):
-    """Both benchmark figures side by side; returns the two Axes."""
+def plot_benchmark(summary: pd.DataFrame, groups: pd.DataFrame, controllers: Sequence[str] | None = None, axes=None):
+    """The trade-off and the three group panels on one figure (2 x 2); returns the four Axes.
+    ``controllers`` (default: all) are the lines of the group panels."""
+    shown = list(summary["controller"]) if controllers is None else list(controllers)
+    styles = controller_styles(shown)
     if axes is None:
-        figure = Figure(figsize=(12.0, 4.6), layout="constrained")
-        axes = figure.subplots(1, 2)
-    plot_tradeoff(summary, axes[0])
-    plot_rates_by_cof(bands, controllers, axes[1])
+        figure = Figure(figsize=(12.0, 9.0), layout="constrained")
+        axes = figure.subplots(2, 2).ravel()
+    plot_tradeoff(summary, styles, axes[0])
+    for ax, grouping in zip(axes[1:], PANELS):
+        plot_group_rates(groups, grouping, shown, styles, ax)
     return axes

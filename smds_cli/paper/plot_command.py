@@ -10,9 +10,10 @@ from typing import Literal
 import numpy as np
 import pandas as pd
 
-from smds_cli.control.benchmark import DEFAULT_EPISODES, TRADEOFF_MARGINS, read_episode_table, run_benchmark, summarise
+from smds_cli.control.benchmark import DEFAULT_EPISODES, TRADEOFF_MARGINS, run_benchmark, summarise_episodes
 from smds_cli.control.closed_loop import GRASP_COLUMNS, simulate_grasp
 from smds_cli.control.controllers import DEFAULT_CONTROLLERS, parse_controllers
+from smds_cli.control.episode_table import read_episode_table
 from smds_cli.control.scenarios import load_scenario
 from smds_cli.datasets import dataset_path, table1_margins
 from smds_cli.errors import InputDataError, TrialRejected
@@ -112,19 +113,20 @@ def _margins(
 
 
 def _benchmark(episodes: Path | None) -> tuple[pd.DataFrame, pd.DataFrame, list[str]]:
-    """Summary and bands of a benchmark's episodes CSV, or of the default benchmark with fixed:K
-    from 0.05 to 1 added for the trade-off curve; and the controllers the CoF panel shows (all,
+    """Summary and groups of a benchmark's episodes CSV, or of the default benchmark with fixed:K
+    from 0.05 to 1 added for the trade-off curve; and the controllers the group panels show (all,
     or when there are more than eight, all but the fixed:K other than 0.1, 0.2 and 0.4)."""
     if episodes is None:
         labels = DEFAULT_CONTROLLERS.split(",")
         labels += [f"fixed:{k:g}" for k in TRADEOFF_MARGINS if f"fixed:{k:g}" not in labels]
-        table = run_benchmark(parse_controllers(",".join(labels)), load_scenario(), DEFAULT_EPISODES).episodes
+        result = run_benchmark(parse_controllers(",".join(labels)), load_scenario(), DEFAULT_EPISODES, keep_episodes=False)
+        summary, groups = result.summary, result.groups
     else:
-        table = read_episode_table(episodes)
-    labels = list(dict.fromkeys(table["controller"]))
+        summary, groups = summarise_episodes(read_episode_table(episodes))
+    labels = list(summary["controller"])
     if len(labels) > 8:
         labels = [c for c in labels if not c.startswith("fixed:") or c in ("fixed:0.1", "fixed:0.2", "fixed:0.4")]
-    return summarise(table), summarise(table, by_band=True), labels
+    return summary, groups, labels
 
 
 def _trial_figure(trials: Path | None, trial_id: str | None, options: AnalysisOptions):
@@ -212,7 +214,7 @@ def _draw(kind: str, out: Path, fis: str, variable, series, quantity: str, human
     if kind == "trial":
         return [save(_trial_figure(trials, trial_id, analysis), out)]
     if kind == "benchmark":
-        summary, bands, shown = _benchmark(episodes)
-        return [save(plot_benchmark(summary, bands, shown)[0], out)]
+        summary, groups, shown = _benchmark(episodes)
+        return [save(plot_benchmark(summary, groups, shown)[0], out)]
     margins, title = _margins(trials, weight_gf, cof, analysis)
     return [save(plot_margin_distribution(margins, title=title), out)]
