@@ -52,7 +52,9 @@ def benchmark_command(
         str, typer.Option(help="The controller the others are paired with (run too if not listed).")
     ] = DEFAULT_REFERENCE,
     output: MarginOutputOption = None,
-    step_s: Annotated[float | None, typer.Option(help="The lift's control step in s, instead of the scenario's.")] = None,
+    step_s: Annotated[
+        float | None, typer.Option(help="The lift's control step in s, instead of the scenario's.")
+    ] = None,
     jobs: Annotated[
         int | None,
         typer.Option(min=1, help="Worker processes (default: one per core, at most 4, for large runs); same results."),

@@ -92,7 +92,9 @@ def _run_unit(unit: tuple[Sequence[Controller], Scenario, int, int, int, str | N
     tables = []
     for controller in controllers:
         outcome = simulate(controller, episodes, scenario, shared)
-        tables.append(episode_table(controller.label, episodes, scenario, shared["required"], outcome, *_servo(controller)))
+        tables.append(
+            episode_table(controller.label, episodes, scenario, shared["required"], outcome, *_servo(controller))
+        )
     table = pd.concat(tables, ignore_index=True)
     return tally(table, reference), (table if keep else None)
 
@@ -176,7 +178,6 @@ def summarise_episodes(table: pd.DataFrame, reference: str | None = None) -> tup
     """The summary and the groups of saved episode rows (a file from --episodes-out)."""
     counts = tally(table, reference)
     return summary_table(counts), group_table(counts)
-
 
 
 @dataclass(frozen=True)

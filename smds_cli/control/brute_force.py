@@ -77,8 +77,20 @@ def judge_hold(row: Mapping, substeps: int = 1) -> dict:
             moved = min(abs(command - grip), row["grip_rate_gfs"] * MS * part / substeps)
             _physics(row, state, (m + part / substeps) * MS, MS / substeps, grip + math.copysign(moved, command - grip))
             if state["slide"] > row["drop_slide_mm"]:
-                return {"dropped": True, "drop_s": (m + 1) * MS, "slide_mm": state["slide"], "slip_s": state["slip_s"], "peak_grip_gf": peak}
+                return {
+                    "dropped": True,
+                    "drop_s": (m + 1) * MS,
+                    "slide_mm": state["slide"],
+                    "slip_s": state["slip_s"],
+                    "peak_grip_gf": peak,
+                }
         readings.append(state["speed"] > row["slip_speed_mm_s"])
         grip += max(-row["grip_rate_gfs"] * MS, min(row["grip_rate_gfs"] * MS, command - grip))
         peak = max(peak, grip)
-    return {"dropped": False, "drop_s": None, "slide_mm": state["slide"], "slip_s": state["slip_s"], "peak_grip_gf": peak}
+    return {
+        "dropped": False,
+        "drop_s": None,
+        "slide_mm": state["slide"],
+        "slip_s": state["slip_s"],
+        "peak_grip_gf": peak,
+    }

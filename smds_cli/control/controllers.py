@@ -184,7 +184,8 @@ def _reactive(spec: str, options: str) -> Reactive:
         key, _, value = option.partition("=")
         if key == "latency_s":
             raise InputDataError(
-                f"controller {spec!r}: the slip latency belongs to the scenario (slip_latency_s); expected gain_per_s=RATE"
+                f"controller {spec!r}: the slip latency belongs to the scenario (slip_latency_s); "
+                "expected gain_per_s=RATE"
             )
         if key != "gain_per_s" or not value:
             raise InputDataError(f"controller {spec!r}: expected gain_per_s=RATE, got {option!r}")

@@ -69,7 +69,9 @@ def _check_numbers(table: pd.DataFrame, path) -> None:
         if not pd.api.types.is_numeric_dtype(values):
             bad = pd.to_numeric(values, errors="coerce").isna() & values.notna()
             row = int(np.flatnonzero(bad.to_numpy())[0])
-            raise InputDataError(f"{path}: row {row + 2}, column {column}: expected a number, but got {values.iloc[row]!r}")
+            raise InputDataError(
+                f"{path}: row {row + 2}, column {column}: expected a number, but got {values.iloc[row]!r}"
+            )
         numbers = values.to_numpy(float)
         bad = np.isinf(numbers) | (np.abs(np.nan_to_num(numbers)) > MAX_MAGNITUDE)
         if bad.any():

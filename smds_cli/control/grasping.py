@@ -115,7 +115,9 @@ def margin_liftoff(policy: MarginPolicy, episodes: Episodes, scenario: Scenario)
     command = np.where(state.lifted, np.clip(slip_estimate + margin, 0.0, scenario.grip_limit_gf), np.nan)
     liftoff_s = np.where(state.lifted, state.end_s, np.nan)
     grip = np.where(state.lifted, state.grip, np.nan)
-    return Liftoff(state.lifted, liftoff_s, state.steps, grip, command, state.peak, state.impulse, state.crush_s, state.end_s)
+    return Liftoff(
+        state.lifted, liftoff_s, state.steps, grip, command, state.peak, state.impulse, state.crush_s, state.end_s
+    )
 
 
 def _exp_then_linear(start: float, gain: float, rate: float):
@@ -154,7 +156,9 @@ def reactive_liftoff(controller: Reactive, episodes: Episodes, scenario: Scenari
     crush_s = np.where(peak > episodes.crush_gf, time_to(episodes.crush_gf), np.nan)
     steps = np.ceil(np.round(end_s / REACTIVE_TICK_S, 9)).astype(int)
     grip = np.where(lifted, np.maximum(slip, start), np.nan)
-    return Liftoff(lifted, np.where(lifted, liftoff_s, np.nan), steps, grip, grip, peak, integral_to(end_s), crush_s, end_s)
+    return Liftoff(
+        lifted, np.where(lifted, liftoff_s, np.nan), steps, grip, grip, peak, integral_to(end_s), crush_s, end_s
+    )
 
 
 def oracle_liftoff(episodes: Episodes, scenario: Scenario, required_gf: np.ndarray) -> Liftoff:

@@ -115,7 +115,9 @@ def run_hold(episodes: Episodes, scenario: Scenario, plan: HoldPlan, grid: HoldG
     grid = hold_grid(episodes, scenario) if grid is None else grid
     step_ms, end_ms, lag_ms = grid.step_ms, grid.end_ms, latency_ms(episodes)
     words = history_words(int(round(scenario.slip_latency_s.high / SENSOR_STEP_S)))
-    state = HoldState.start(episodes, plan.grip_gf, plan.command_gf, new_history(episodes.size, words, plan.sensed_before))
+    state = HoldState.start(
+        episodes, plan.grip_gf, plan.command_gf, new_history(episodes.size, words, plan.sensed_before)
+    )
     if episodes.size == 0:
         return _outcome(state)
     steps, bounds, ahead = grid.bounds.shape[1], grid.bounds, grid.ahead
@@ -137,6 +139,8 @@ def run_hold(episodes: Episodes, scenario: Scenario, plan: HoldPlan, grid: HoldG
         safe = ~ended & ~state.sliding & (np.minimum(state.grip, state.command) >= ahead[live, step + 1])
         safe &= ~pending(state.history, lag_ms[live]) if growth is not None else True
         now_ms = first_ms + step_ms
-        finish_safe(state, episodes, plan.rate_gfs, safe, now_ms * SENSOR_STEP_S, (end_ms[live] - now_ms) * SENSOR_STEP_S)
+        finish_safe(
+            state, episodes, plan.rate_gfs, safe, now_ms * SENSOR_STEP_S, (end_ms[live] - now_ms) * SENSOR_STEP_S
+        )
         state.retire(ended | safe)
     return _outcome(state)

@@ -58,7 +58,11 @@ class HoldState:
         where = self.index[leaving]
         r = self.results
         r["dropped"][where], r["drop_ms"][where] = self.dropped_now[leaving], self.drop_ms[leaving]
-        r["slide"][where], r["slip_ms"][where], r["cause"][where] = self.slide[leaving], self.slip_ms[leaving], self.cause[leaving]
+        r["slide"][where], r["slip_ms"][where], r["cause"][where] = (
+            self.slide[leaving],
+            self.slip_ms[leaving],
+            self.cause[leaving],
+        )
         r["impulse"][where], r["peak"][where] = self.impulse[leaving], self.peak[leaving]
         r["crush_s"][where], r["duration_s"][where] = self.crush_s[leaving], self.duration_s[leaving]
         keep = ~leaving
@@ -81,7 +85,9 @@ def _advance_grip(state: HoldState, episodes: Episodes, rate: float, rows: np.nd
     state.grip[rows] = end
 
 
-def step_grip(state: HoldState, episodes: Episodes, rate: float, first_ms: int, length_ms: np.ndarray, quiet: np.ndarray):
+def step_grip(
+    state: HoldState, episodes: Episodes, rate: float, first_ms: int, length_ms: np.ndarray, quiet: np.ndarray
+):
     """One control step's grip for every episode held (to its drop in the episodes dropped in it);
     the ``quiet`` ones, not sub-stepped, get the step's clear sensor readings."""
     length = np.where(state.dropped_now, state.drop_ms - first_ms, length_ms) * SENSOR_STEP_S
@@ -109,7 +115,9 @@ def _inputs(state: HoldState, episodes: Episodes, rows: np.ndarray, rate: float,
     return chosen, times, load_gf(chosen, moments), static, static * chosen.kinetic_ratio[:, None], grip
 
 
-def _integrate(state: HoldState, rows: np.ndarray, inputs: tuple, lengths: np.ndarray, scenario: Scenario, first_ms: int):
+def _integrate(
+    state: HoldState, rows: np.ndarray, inputs: tuple, lengths: np.ndarray, scenario: Scenario, first_ms: int
+):
     """The sub-steps' loop over ``rows``, state updated; returns each row's drop ms (NaN) and the
     sub-steps its first and its latest slide of the step began in (-1: none)."""
     slips, acceleration = inputs

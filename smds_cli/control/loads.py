@@ -33,7 +33,9 @@ def bump_gf(episodes: Episodes, time_s: np.ndarray) -> np.ndarray:
 
 def load_gf(episodes: Episodes, time_s: np.ndarray) -> np.ndarray:
     """L(t): the weight with the carry's inertia, plus the bump."""
-    accel = acceleration_m_s2(time_s, _column(episodes.move_distance_m, time_s), _column(episodes.move_duration_s, time_s))
+    accel = acceleration_m_s2(
+        time_s, _column(episodes.move_distance_m, time_s), _column(episodes.move_duration_s, time_s)
+    )
     return _column(episodes.weight_gf, time_s) * (1.0 + accel / STANDARD_GRAVITY) + bump_gf(episodes, time_s)
 
 
@@ -94,7 +96,9 @@ def slide_cause(episodes: Episodes, index: np.ndarray, time_s: np.ndarray, grip_
     cof, weight = episodes.cof[index], episodes.weight_gf[index]
     accel = acceleration_m_s2(time_s, episodes.move_distance_m[index], episodes.move_duration_s[index])
     lost = time_s >= episodes.friction_loss_time_s[index]
-    on = (time_s >= episodes.bump_time_s[index]) & (time_s < episodes.bump_time_s[index] + episodes.bump_duration_s[index])
+    on = (time_s >= episodes.bump_time_s[index]) & (
+        time_s < episodes.bump_time_s[index] + episodes.bump_duration_s[index]
+    )
     shares = np.stack(
         [
             weight - 2.0 * cof * grip_gf,

@@ -106,7 +106,9 @@ def hold_plan(controller: Controller, lift: Liftoff, scenario: Scenario) -> Hold
     up = lift.lifted
     servo = None if isinstance(controller, Oracle) else controller.servo
     gain = None if servo is None else servo.gain_per_s
-    return HoldPlan(lift.liftoff_grip_gf[up], lift.command_gf[up], gain, isinstance(controller, Reactive), scenario.grip_rate_gfs)
+    return HoldPlan(
+        lift.liftoff_grip_gf[up], lift.command_gf[up], gain, isinstance(controller, Reactive), scenario.grip_rate_gfs
+    )
 
 
 def simulate(controller: Controller, episodes: Episodes, scenario: Scenario, shared: dict | None = None) -> Outcome:

@@ -58,11 +58,18 @@ def group_keys(rows: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
     keys = [("all", pd.DataFrame({"group": "all", "low": np.nan, "high": np.nan, "x": np.nan}, index=rows.index))]
     cof = rows["cof"].to_numpy(float)
     band = cof_band(cof)
-    keys.append(("cof_band", pd.DataFrame({"group": band.astype(str), "low": band, "high": band, "x": cof}, index=rows.index)))
+    keys.append(
+        ("cof_band", pd.DataFrame({"group": band.astype(str), "low": band, "high": band, "x": cof}, index=rows.index))
+    )
     for grouping, (column, upper) in GROUPINGS.items():
         values = rows[column].to_numpy(float)
         index, low, high = _bins(values, upper)
-        keys.append((grouping, pd.DataFrame({"group": index.astype(str), "low": low, "high": high, "x": values}, index=rows.index)))
+        keys.append(
+            (
+                grouping,
+                pd.DataFrame({"group": index.astype(str), "low": low, "high": high, "x": values}, index=rows.index),
+            )
+        )
     return keys
 
 
@@ -104,7 +111,10 @@ def _paired(table: pd.DataFrame, counts: pd.DataFrame, reference: str | None) ->
         ok = mine.loc[common, "feasible"].to_numpy(bool)
         theirs, ours = base.loc[common, "dropped"].to_numpy(bool) & ok, mine.loc[common, "dropped"].to_numpy(bool) & ok
         where = (counts["controller"] == label) & (counts["grouping"] == "all")
-        counts.loc[where, PAIRED[0]], counts.loc[where, PAIRED[1]] = float((theirs & ~ours).sum()), float((ours & ~theirs).sum())
+        counts.loc[where, PAIRED[0]], counts.loc[where, PAIRED[1]] = (
+            float((theirs & ~ours).sum()),
+            float((ours & ~theirs).sum()),
+        )
     return counts
 
 
@@ -146,7 +156,13 @@ def paired_table(counts: pd.DataFrame, reference: str) -> pd.DataFrame:
     rows = counts[counts["grouping"] == "all"].reset_index(drop=True)
     b, c = rows[PAIRED[0]].astype(int), rows[PAIRED[1]].astype(int)
     return pd.DataFrame(
-        {"controller": rows["controller"], "reference": reference, PAIRED[0]: b, PAIRED[1]: c, "mcnemar_p": mcnemar_exact_p(b, c)}
+        {
+            "controller": rows["controller"],
+            "reference": reference,
+            PAIRED[0]: b,
+            PAIRED[1]: c,
+            "mcnemar_p": mcnemar_exact_p(b, c),
+        }
     )[PAIRED_COLUMNS]
 
 
@@ -164,7 +180,9 @@ def group_table(counts: pd.DataFrame) -> pd.DataFrame:
     rows = rows.reset_index(drop=True)
     with np.errstate(divide="ignore", invalid="ignore"):
         x_mean = np.where(rows["feasible"] > 0, rows["sum_x"] / rows["feasible"], np.nan)
-    table = pd.DataFrame({**{k: rows[k] for k in GROUP_COLUMNS[:5]}, "x_mean": x_mean, **_rates(rows, ("drop", "crush"))})
+    table = pd.DataFrame(
+        {**{k: rows[k] for k in GROUP_COLUMNS[:5]}, "x_mean": x_mean, **_rates(rows, ("drop", "crush"))}
+    )
     table["mean_excess_pct"] = _means(rows, ("excess_pct",))["mean_excess_pct"]
     table["episodes"], table["feasible"] = rows["episodes"].astype(int), rows["feasible"].astype(int)
     return table[GROUP_COLUMNS]

@@ -75,37 +75,63 @@ def _p_text(p: float) -> str:
     return display(p, 3) if p >= 0.001 else ("<1e-300" if p < 1e-300 else f"{p:.1e}")
 
 
+BENCHMARK_COSTS = {  # summary column: (words, decimals)
+    "mean_margin_pct": ("Mean held grip over the slip grip (%)", 1),
+    "mean_excess_pct": ("Mean excess over the oracle (%)", 1),
+    "mean_peak_grip_gf": ("Mean peak grip (gf)", 0),
+    "mean_grip_impulse_gfs": ("Mean grip impulse (gf s)", 0),
+    "mean_liftoff_s": ("Mean lift-off (s)", 2),
+}
+CAUSE_WORDS = {"feasible": "Feasible", "never_lifted": "Never lifted", "weight": "Held below the weight"}
+CAUSE_WORDS |= {"carry": "Carry", "bump": "Bump", "friction_loss": "Friction loss", "crushed": "Crushed"}
+
+
+def _benchmark_summary(summary: pd.DataFrame) -> pd.DataFrame:
+    table = pd.DataFrame({"controller": summary["controller"]})
+    for rate in ("success", "drop", "crush"):
+        table[f"{rate.capitalize()} rate"] = _rate_text(summary, rate)
+    for column, (words, decimals) in BENCHMARK_COSTS.items():
+        table[words] = [display(v, decimals) for v in summary[column]]
+    return table
+
+
+def _benchmark_pairs(paired: pd.DataFrame, reference: str) -> pd.DataFrame:
+    return pd.DataFrame(
+        {
+            "controller": paired["controller"],
+            f"Only {reference} dropped": paired["only_reference_dropped"].astype(str),
+            "Only this one dropped": paired["only_controller_dropped"].astype(str),
+            "Exact McNemar p": [_p_text(p) for p in paired["mcnemar_p"]],
+        }
+    )
+
+
+def _benchmark_bands(bands: pd.DataFrame) -> pd.DataFrame:
+    return pd.DataFrame(
+        {
+            "controller": bands["controller"],
+            "CoF band": [display(v, 2) for v in bands["cof_band"]],
+            "Feasible": bands["feasible"].astype(str),
+            "Drop rate": _rate_text(bands, "drop"),
+            "Crush rate": _rate_text(bands, "crush"),
+            "Mean excess over the oracle (%)": [display(v, 1) for v in bands["mean_excess_pct"]],
+        }
+    )
+
+
 def benchmark_layouts(result: BenchmarkResult) -> Layouts:
     """The scenario's parameters; per controller the rates with their 95 % Wilson intervals and the
     grip each cost; the pairs against the reference; failures by cause; rates per CoF band."""
     scenario, summary = result.scenario, result.summary
     n, feasible = int(summary["episodes"].iloc[0]), int(summary["feasible"].iloc[0])
     counts = f"{n} episodes, seed {result.seed}; rates over the {feasible} feasible, with 95 % intervals"
-    table = pd.DataFrame({"controller": summary["controller"]})
-    for rate in ("success", "drop", "crush"):
-        table[f"{rate.capitalize()} rate"] = _rate_text(summary, rate)
-    costs = {"mean_margin_pct": ("Mean held grip over the slip grip (%)", 1), "mean_excess_pct": ("Mean excess over the oracle (%)", 1)}
-    costs |= {"mean_peak_grip_gf": ("Mean peak grip (gf)", 0), "mean_grip_impulse_gfs": ("Mean grip impulse (gf s)", 0)}
-    costs |= {"mean_liftoff_s": ("Mean lift-off (s)", 2)}
-    for column, (words, decimals) in costs.items():
-        table[words] = [display(v, decimals) for v in summary[column]]
-    paired = result.paired
-    pairs = pd.DataFrame({"controller": paired["controller"], f"Only {result.reference} dropped": paired["only_reference_dropped"],
-                          "Only this one dropped": paired["only_controller_dropped"],
-                          "Exact McNemar p": [_p_text(p) for p in paired["mcnemar_p"]]})  # fmt: skip
-    causes = result.causes.rename(columns={"feasible": "Feasible", "never_lifted": "Never lifted", "weight": "Held below the weight",
-                                           "carry": "Carry", "bump": "Bump", "friction_loss": "Friction loss", "crushed": "Crushed"})  # fmt: skip
-    bands = result.bands
-    per_band = pd.DataFrame({"controller": bands["controller"], "CoF band": [display(v, 2) for v in bands["cof_band"]],
-                             "Feasible": bands["feasible"], "Drop rate": _rate_text(bands, "drop"),
-                             "Crush rate": _rate_text(bands, "crush"),
-                             "Mean excess over the oracle (%)": [display(v, 1) for v in bands["mean_excess_pct"]]})  # fmt: skip
+    pairs = f"Paired with {result.reference} on the same feasible episodes (dropped by one of the two only)"
     return [
         (f"Scenario {scenario.name}: {scenario.description}", scenario_parameters(scenario)),
-        (f"Controllers on the same {counts}", table),
-        (f"Paired with {result.reference} on the same feasible episodes (dropped by one of the two only)", pairs),
-        ("The feasible episodes' first failure, by cause", causes.astype(str)),
-        ("Per CoF band (centred on the paper's five CoFs)", per_band.astype(str)),
+        (f"Controllers on the same {counts}", _benchmark_summary(summary)),
+        (pairs, _benchmark_pairs(result.paired, result.reference)),
+        ("The feasible episodes' first failure, by cause", result.causes.rename(columns=CAUSE_WORDS).astype(str)),
+        ("Per CoF band (centred on the paper's five CoFs)", _benchmark_bands(result.bands)),
     ]
 
 

@@ -119,7 +119,9 @@ def _benchmark(episodes: Path | None) -> tuple[pd.DataFrame, pd.DataFrame, list[
     if episodes is None:
         labels = DEFAULT_CONTROLLERS.split(",")
         labels += [f"fixed:{k:g}" for k in TRADEOFF_MARGINS if f"fixed:{k:g}" not in labels]
-        result = run_benchmark(parse_controllers(",".join(labels)), load_scenario(), DEFAULT_EPISODES, keep_episodes=False)
+        result = run_benchmark(
+            parse_controllers(",".join(labels)), load_scenario(), DEFAULT_EPISODES, keep_episodes=False
+        )
         summary, groups = result.summary, result.groups
     else:
         summary, groups = summarise_episodes(read_episode_table(episodes))

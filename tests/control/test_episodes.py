@@ -1,41 +1,56 @@
-"""Episodes: the same object and noise for an episode whatever the run's length or split, and the
-least holding grip against a brute-force search over the hold."""
+"""Episodes: the same object, disturbances and noise for an episode whatever the run's length or
+split; the draws within the scenario's ends and at its probabilities; the sensor's noise model
+worked by hand."""
 
 import numpy as np
 import pytest
 
-from smds_cli.control.episodes import (
-    BLOCK_EPISODES,
-    StepNoise,
-    draw_episodes,
-    feasible,
-    required_grip_gf,
-)
-from smds_cli.control.scenarios import load_scenario
+from smds_cli.control.episodes import BLOCK_EPISODES, StepNoise, draw_episodes, hold_end_ms, latency_ms, measured
+from smds_cli.control.scenarios import load_scenario, override
 
 
 @pytest.fixture(scope="module")
-def gentle():
-    return load_scenario("gentle")
+def everyday():
+    return load_scenario("everyday")
 
 
 def _same(a, b):
-    for name in ("number", "weight_gf", "cof", "crush_ratio", "move_distance_m", "cof_drop_time_s", "weight_noise"):
+    for name in ("number", "weight_gf", "cof", "crush_gf", "bump_gf", "friction_loss_time_s", "weight_noise"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
 
 
-def test_an_episode_is_the_same_in_any_run(gentle):
-    whole = draw_episodes(gentle, 7, 0, 3 * BLOCK_EPISODES)
-    _same(draw_episodes(gentle, 7, 0, 150), whole.take(slice(0, 150)))
-    _same(draw_episodes(gentle, 7, 250, 260), whole.take(slice(250, 260)))
-    assert not np.array_equal(draw_episodes(gentle, 8, 0, 150).weight_gf, whole.weight_gf[:150])
-    assert whole.weight_gf.min() >= 100 and whole.weight_gf.max() <= 1000
-    ratio = whole.crush_gf / whole.slip_grip_gf
-    assert ratio.min() >= 1.5 and ratio.max() <= 4.0
+def test_an_episode_is_the_same_in_any_run(everyday):
+    whole = draw_episodes(everyday, 7, 0, 3 * BLOCK_EPISODES)
+    _same(draw_episodes(everyday, 7, 0, 150), whole.take(slice(0, 150)))
+    _same(draw_episodes(everyday, 7, 250, 260), whole.take(slice(250, 260)))
+    assert not np.array_equal(draw_episodes(everyday, 8, 0, 150).weight_gf, whole.weight_gf[:150])
 
 
-def test_noise_of_an_episode_does_not_depend_on_the_others(gentle):
-    whole = draw_episodes(gentle, 3, 0, 2 * BLOCK_EPISODES + 20)
+def test_a_changed_parameter_moves_no_other_draw(everyday):
+    # Every parameter draws its uniforms whether used or not, so bumping every episode changes the
+    # bumps only.
+    base = draw_episodes(everyday, 3, 0, 500)
+    bumped = draw_episodes(override(everyday, "test", bump_probability=1.0), 3, 0, 500)
+    for name in ("weight_gf", "cof", "crush_gf", "friction_loss_fraction", "slip_latency_s", "weight_noise"):
+        np.testing.assert_array_equal(getattr(base, name), getattr(bumped, name))
+    assert (bumped.bump_gf > 0).all() and (base.bump_gf == 0).any()
+
+
+def test_draws_within_their_ends_and_at_their_probabilities(everyday):
+    episodes = draw_episodes(everyday, 5, 0, 20_000)
+    assert episodes.weight_gf.min() >= 100 and episodes.weight_gf.max() <= 1000
+    assert episodes.kinetic_ratio.min() >= 0.7 and episodes.kinetic_ratio.max() <= 0.9
+    fragile = episodes.fragile
+    assert episodes.crush_gf[fragile].max() <= 600 and episodes.crush_gf[~fragile].min() >= 300
+    # Bernoulli draws: 20,000 x p within 4 standard deviations sqrt(n p (1 - p)).
+    for flags, p in ((fragile, 0.2), (episodes.bump_gf > 0, 0.3), (episodes.friction_loss_fraction > 0, 0.2)):
+        assert abs(flags.sum() - 20_000 * p) < 4 * np.sqrt(20_000 * p * (1 - p))
+    bumped = episodes.bump_gf[episodes.bump_gf > 0]
+    assert bumped.min() >= 10 and bumped.max() <= 300
+
+
+def test_noise_of_an_episode_does_not_depend_on_the_others(everyday):
+    whole = draw_episodes(everyday, 3, 0, 2 * BLOCK_EPISODES + 20)
     picked = np.array([5, 150, 210])
     full, alone = StepNoise(whole), StepNoise(whole.take(picked))
     active = np.arange(whole.size)
@@ -45,42 +60,16 @@ def test_noise_of_an_episode_does_not_depend_on_the_others(gentle):
         active = active[(active % 7 != step) | np.isin(active, picked)]  # others finish at random
 
 
-def _brute_force_required(episodes, scenario, samples=40001):
-    """max over the hold of W (1 + a(t)/g) / (2 mu(t)), a(t) from the minimum-jerk position
-    x = D (10 s^3 - 15 s^4 + 6 s^5) written out here, on a dense grid with the drop instant added."""
-    out = []
-    for k in range(episodes.size):
-        distance, duration = episodes.move_distance_m[k], episodes.move_duration_s[k]
-        end = duration + scenario.hold_s
-        t = np.sort(np.append(np.linspace(0, end, samples), episodes.cof_drop_time_s[k]))
-        s = np.clip(t / duration, 0, 1)
-        a = distance / duration**2 * (60 * s - 180 * s**2 + 120 * s**3)
-        mu = np.where(
-            t >= episodes.cof_drop_time_s[k], episodes.cof[k] * (1 - episodes.cof_drop_fraction[k]), episodes.cof[k]
-        )
-        out.append(np.max(episodes.weight_gf[k] * (1 + a / 9.80665) / (2 * mu)))
-    return np.array(out)
+def test_the_sensor_reads_force_plus_relative_and_absolute_noise():
+    # "2 % + 2 gf": a draw of 1.5 standard deviations on 100 gf reads 100 (1 + 0.02 x 1.5) + 2 x 1.5 = 106 gf;
+    # a draw of -2 on 0 gf reads -4 gf (the absolute term alone).
+    task = override(load_scenario(), "test", noise_relative=0.02, noise_gf=2.0)
+    assert measured(np.array([100.0, 0.0]), np.array([1.5, -2.0]), task).tolist() == pytest.approx([106.0, -4.0])
 
 
-@pytest.mark.parametrize("name", ["gentle", "brisk", "static"])
-def test_required_grip_against_brute_force(name):
-    scenario = load_scenario(name)
-    episodes = draw_episodes(scenario, 11, 0, 40)
-    required = required_grip_gf(episodes, scenario)
-    brute = _brute_force_required(episodes, scenario)
-    assert np.all(required >= brute * (1 - 1e-12))
-    np.testing.assert_allclose(required, brute, rtol=2e-6)
-    assert np.all(required >= episodes.slip_grip_gf)
-    if name == "static":
-        np.testing.assert_array_equal(required, episodes.slip_grip_gf)
-
-
-def test_feasible_means_some_grip_avoids_both(gentle):
-    episodes = draw_episodes(gentle, 5, 0, 2000)
-    required = required_grip_gf(episodes, gentle)
-    ok = feasible(episodes, gentle)
-    assert np.array_equal(ok, (required <= episodes.crush_gf) & (required <= gentle.grip_limit_gf))
-    # Under gentle the crush limit (>= 1.5 x slip grip) is above every requirement (<= 1.12 / 0.8 x),
-    # so only the hand's limit makes an episode infeasible: W / (2 mu (1 - drop)) (1 + a / g) > 2800.
-    assert np.array_equal(~ok, required > gentle.grip_limit_gf)
-    assert 0.1 < (~ok).mean() < 0.25
+def test_the_hold_in_whole_ms(everyday):
+    episodes = draw_episodes(everyday, 2, 0, 100)
+    # move_duration_s + hold_s (1 s), rounded up to the ms: 0.8-1.6 s + 1 s.
+    expected = np.ceil((episodes.move_duration_s + 1.0) * 1000 - 1e-6)
+    np.testing.assert_array_equal(hold_end_ms(episodes, everyday), expected)
+    np.testing.assert_array_equal(latency_ms(episodes), np.rint(episodes.slip_latency_s * 1000))
