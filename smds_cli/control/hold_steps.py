@@ -12,7 +12,7 @@ from smds_cli.control.loads import load_gf, slide_cause, static_cof
 from smds_cli.control.ramps import ramp_crossing, ramp_integral, ramp_value
 from smds_cli.control.scenarios import SENSOR_STEP_S, Scenario
 from smds_cli.control.slip_sensor import WORD_BITS, shift_in
-from smds_cli.control.transport import STANDARD_GRAVITY
+from smds_cli.control.transport import PEAK_PHASE, STANDARD_GRAVITY
 
 GRAVITY_MM_S2 = STANDARD_GRAVITY * 1000.0
 SLIP_TOLERANCE = 1e-9  # L must pass 2 mu_s Fn by this share to start a slide: a grip that just holds (the
@@ -115,13 +115,49 @@ def _inputs(state: HoldState, episodes: Episodes, rows: np.ndarray, rate: float,
     return chosen, times, load_gf(chosen, moments), static, static * chosen.kinetic_ratio[:, None], grip
 
 
+def _excess_at(state: HoldState, chosen: Episodes, rows: np.ndarray, rate: float, start_s: float, inside, at):
+    """L - 2 mu_s Fn (past rounding) at instants ``at`` of the rows ``inside``, the grip by its ramp."""
+    part = chosen.take(inside)
+    grip = ramp_value(state.grip[rows][inside], state.command[rows][inside], rate, at - start_s)
+    return load_gf(part, at) - 2.0 * static_cof(part, at) * grip * (1.0 + SLIP_TOLERANCE)
+
+
+def _onsets(state: HoldState, chosen: Episodes, rows: np.ndarray, rate: float, first_ms: int, excess: np.ndarray):
+    """Where in each ms a slide starts (rows x ms): the share of the ms before the first instant
+    with L > 2 mu_s Fn; NaN in a ms with none. Between the ms's ends L - 2 mu_s Fn is taken as
+    linear, but a bump's start or a friction loss inside the ms (or at its end) is a jump: the
+    slide starts there; and the carry's peak inside the ms is looked at too."""
+    before, after = excess[:, :-1], excess[:, 1:]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        share = np.where(before > 0, 0.0, np.where(after > 0, before / (before - after), np.nan))
+    count, start_s = share.shape[1], first_ms * SENSOR_STEP_S
+    for instant in (chosen.bump_time_s, chosen.friction_loss_time_s):
+        offset = np.round((instant - start_s) / SENSOR_STEP_S, 9)
+        inside = np.flatnonzero((offset > 0) & (offset <= count))
+        if inside.size:
+            ms = np.ceil(offset[inside]).astype(int) - 1
+            over = _excess_at(state, chosen, rows, rate, start_s, inside, instant[inside]) > 0
+            late = over & ~(before[inside, ms] > 0)
+            share[inside[late], ms[late]] = (offset[inside] - ms)[late]
+    # The carry's peak, and the instant before a bump ends (the load's largest within the bump
+    # when the carry is still rising): inside the ms, L may pass 2 mu_s Fn there alone.
+    for instant in (PEAK_PHASE * chosen.move_duration_s, chosen.bump_time_s + chosen.bump_duration_s - 1e-9):
+        offset = np.round((instant - start_s) / SENSOR_STEP_S, 9)
+        inside = np.flatnonzero((offset >= 0) & (offset < count))
+        if inside.size:
+            ms = np.floor(offset[inside]).astype(int)
+            over = _excess_at(state, chosen, rows, rate, start_s, inside, instant[inside]) > 0
+            share[inside[over], ms[over]] = np.fmin(share[inside[over], ms[over]], (offset[inside] - ms)[over])
+    return share
+
+
 def _integrate(
     state: HoldState, rows: np.ndarray, inputs: tuple, lengths: np.ndarray, scenario: Scenario, first_ms: int
 ):
     """The sub-steps' loop over ``rows``, state updated; returns each row's drop ms (NaN) and the
     sub-steps its first and its latest slide of the step began in (-1: none)."""
-    slips, acceleration = inputs
-    count, dt = slips.shape[1], SENSOR_STEP_S
+    onset, ends = inputs
+    count, dt = onset.shape[1], SENSOR_STEP_S
     speed, slide, sliding, history = state.speed[rows], state.slide[rows], state.sliding[rows], state.history[rows]
     alive, drop_ms, began = np.ones(rows.size, bool), np.full(rows.size, np.nan), np.full(rows.size, -1)
     first = began.copy()
@@ -130,15 +166,21 @@ def _integrate(
     for j in range(count):
         if short:
             alive &= j < lengths
-        begin = alive & ~sliding & slips[:, j]
-        began[begin], sliding = j, sliding | begin
-        first[begin & (first < 0)] = j
-        a = acceleration[:, j]
+        begin = alive & ~sliding & ~np.isnan(onset[:, j])
+        a0, a1 = ends[:, j], ends[:, j + 1]
+        a = (a0 + a1) / 2.0
         faster = speed + a * dt
+        moved = (speed + faster) * (dt / 2.0)
+        if begin.any():  # from rest at the onset, the acceleration linear to the ms's end
+            began[begin], first[begin & (first < 0)], sliding = j, j, sliding | begin
+            rest = 1.0 - np.where(begin, onset[:, j], 0.0)
+            at_onset = a0 + (1.0 - rest) * (a1 - a0)
+            faster = np.where(begin, (at_onset + a1) / 2.0 * rest * dt, faster)
+            moved = np.where(begin, (rest * dt) ** 2 * (2.0 * at_onset + a1) / 6.0, moved)
         stop = sliding & (faster <= 0.0)
-        moved = np.where(stop, speed**2 / (2.0 * np.maximum(-a, 1e-300)), (speed + faster) * (dt / 2.0))
+        moved = np.where(stop, speed**2 / (2.0 * np.maximum(-a, 1e-300)), moved)
         moving = sliding & alive
-        slide = np.where(moving, slide + moved, slide)
+        slide = np.where(moving, slide + np.maximum(moved, 0.0), slide)
         speed = np.where(moving & ~stop, faster, np.where(alive, 0.0, speed))
         sliding &= ~stop
         dropped = alive & (slide > scenario.drop_slide_mm)
@@ -164,17 +206,15 @@ def slide_substeps(state: HoldState, episodes: Episodes, scenario: Scenario, rat
     lengths = length_ms[rows]
     count = int(lengths.max())
     chosen, times, load, static, kinetic, grip = _inputs(state, episodes, rows, rate, first_ms, count)
-    # A slide starts in a ms whose start or end has L > 2 mu_s Fn; it moves with the ms's mean
-    # acceleration (the trapezoid of its ends).
-    slips = load > static * (1.0 + SLIP_TOLERANCE)
+    onset = _onsets(state, chosen, rows, rate, first_ms, load - static * (1.0 + SLIP_TOLERANCE))
     acceleration = GRAVITY_MM_S2 * (load - kinetic) / chosen.weight_gf[:, None]
-    inputs = (slips[:, :-1] | slips[:, 1:], (acceleration[:, :-1] + acceleration[:, 1:]) / 2.0)
-    drop_ms, first, began = _integrate(state, rows, inputs, lengths, scenario, first_ms)
+    drop_ms, first, began = _integrate(state, rows, (onset, acceleration), lengths, scenario, first_ms)
     new = np.flatnonzero(began >= 0)
     if new.size:
-        # the cause where the slide showed: the sub-step's end, or its start if only there
-        at = began[new] + slips[new, began[new] + 1]
-        state.cause[rows[new]] = slide_cause(chosen, new, times[at], grip[new, at])
+        # the cause at the onset (the grip there by the ramp)
+        at = times[began[new]] + onset[new, began[new]] * SENSOR_STEP_S
+        held = ramp_value(state.grip[rows[new]], state.command[rows[new]], rate, at - first_ms * SENSOR_STEP_S)
+        state.cause[rows[new]] = slide_cause(chosen, new, at, held)
         earlier = state.slip_ms[rows[new]]
-        state.slip_ms[rows[new]] = np.where(np.isnan(earlier), first_ms + first[new], earlier)
+        state.slip_ms[rows[new]] = np.where(np.isnan(earlier), first_ms + first[new] + onset[new, first[new]], earlier)
     state.dropped_now[rows], state.drop_ms[rows] = ~np.isnan(drop_ms), drop_ms
