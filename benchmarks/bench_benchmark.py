@@ -68,9 +68,8 @@ def main() -> None:
     brute_s, brute_rows, brute_same = brute_force(rows, args.sample)
     per_batch = serial_s / work
     print(f"{args.episodes:,} episodes x {len(controllers)} controllers ({scenario.name}), seed 1")
-    print(
-        f"smds benchmark, {default_jobs(work)} process(es): {batch_s:6.2f} s ({work / batch_s:,.0f} controller-episodes/s)"
-    )
+    jobs = default_jobs(work)
+    print(f"smds benchmark, {jobs} process(es): {batch_s:6.2f} s ({work / batch_s:,.0f} controller-episodes/s)")
     print(f"smds benchmark, one process:    {serial_s:6.2f} s ({work / serial_s:,.0f} controller-episodes/s)")
     print(f"under 60 s: {batch_s < 60}")
     per_single = single_s / (args.sample * len(controllers))

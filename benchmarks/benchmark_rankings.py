@@ -66,10 +66,9 @@ def main() -> None:
     print("|---" * (len(shown) + 3) + "|")
     for name, changes in VARIANTS.items():
         summary = run(name, changes, args.episodes, args.seed).set_index("controller")
-        cells = [
-            f"{summary.loc[c, 'success_rate']:.3f} ({summary.loc[c, 'drop_rate']:.3f} / {summary.loc[c, 'crush_rate']:.3f})"
-            for c in shown
-        ]
+        rates = summary[["success_rate", "drop_rate", "crush_rate"]].to_numpy()
+        index = {c: k for k, c in enumerate(summary.index)}
+        cells = [f"{rates[index[c], 0]:.3f} ({rates[index[c], 1]:.3f} / {rates[index[c], 2]:.3f})" for c in shown]
         ranking = " > ".join(
             summary.loc[[c for c in shown if c != "oracle"], "success_rate"].sort_values(ascending=False).index
         )

@@ -34,11 +34,10 @@ def main() -> None:
     records = [{c: row[c] for c in HOLD_COLUMNS} for _, row in rows.iterrows()]
     fast = rows["dropped"].to_numpy()
     slides = rows["slide_mm"].to_numpy()
-    print(f"{len(rows)} lifted rows ({args.scenario}, {args.episodes} episodes x {len(CONTROLLERS.split(','))} controllers, "
-          f"seed {args.seed}); the fast path drops {fast.sum()}\n")  # fmt: skip
-    print(
-        "| brute force, steps per ms | verdicts unlike the fast path's | unlike 10 steps per ms | median slide change vs fast (kept) | s |"
-    )
+    size = f"{args.episodes} episodes x {len(CONTROLLERS.split(','))} controllers, seed {args.seed}"
+    print(f"{len(rows)} lifted rows ({args.scenario}, {size}); the fast path drops {fast.sum()}\n")
+    print("| brute force, steps per ms | verdicts unlike the fast path's | unlike 10 steps per ms |", end="")
+    print(" median slide change vs fast (kept) | s |")
     print("|---|---|---|---|---|")
     results = {}
     for substeps in (10, 1, 2, 5):
@@ -50,9 +49,8 @@ def main() -> None:
         dropped, slide, seconds = results[substeps]
         kept = ~fast & ~dropped & (slides > 0.01)
         change = np.median(np.abs(slide[kept] - slides[kept]) / slides[kept]) if kept.any() else float("nan")
-        print(
-            f"| {substeps} | {(dropped != fast).sum()} | {(dropped != results[10][0]).sum()} | {100 * change:.2f} % | {seconds:.1f} |"
-        )
+        unlike, unlike_fine = (dropped != fast).sum(), (dropped != results[10][0]).sum()
+        print(f"| {substeps} | {unlike} | {unlike_fine} | {100 * change:.2f} % | {seconds:.1f} |")
 
 
 if __name__ == "__main__":
