@@ -39,14 +39,15 @@ VARIANTS = {  # name: parameters changed from the default (everyday)
         "move_duration_s": {"uniform": [0.6, 0.75]},
     },
     "mu_k = mu_s (no kinetic drop)": {"kinetic_ratio": 1.0},
+    "mu_k = mu_s, latency 10-20 ms": {"kinetic_ratio": 1.0, "slip_latency_s": {"uniform": [0.01, 0.02]}},
     "static (the paper's setting)": "static",
 }
 
 
-def curve_drop_at(summary, excess: float) -> float:
-    """The fixed:K curve's drop rate at a mean excess grip (linear between its points)."""
+def curve_at(summary, excess: float, rate: str) -> float:
+    """The fixed:K curve's ``rate`` at a mean excess grip (linear between its points)."""
     fixed = summary[summary["controller"].str.fullmatch(r"fixed:[0-9.]+")].sort_values("mean_excess_pct")
-    return float(np.interp(excess, fixed["mean_excess_pct"], fixed["drop_rate"]))
+    return float(np.interp(excess, fixed["mean_excess_pct"], fixed[rate]))
 
 
 def run(name: str, changes, episodes: int, seed: int):
@@ -60,9 +61,10 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
     shown = SHOWN.split(",")
-    print("success rate (drop / crush), over the feasible episodes; the last column: the paper's drop rate")
-    print("minus the fixed:K curve's at the paper's mean excess grip (negative: the SMDS beats a constant margin)\n")
-    print("| scenario | " + " | ".join(shown) + " | ranking (success) | paper - curve |")
+    print("success rate (drop / crush), over the feasible episodes; the last column: the paper's drop and")
+    print("success rates minus the fixed:K curve's at the paper's own mean excess grip (a negative drop, a")
+    print("positive success: the SMDS beats a constant margin of the same mean)\n")
+    print("| scenario | " + " | ".join(shown) + " | ranking (success) | paper - curve: drop, success |")
     print("|---" * (len(shown) + 3) + "|")
     for name, changes in VARIANTS.items():
         summary = run(name, changes, args.episodes, args.seed).set_index("controller")
@@ -72,10 +74,11 @@ def main() -> None:
         ranking = " > ".join(
             summary.loc[[c for c in shown if c != "oracle"], "success_rate"].sort_values(ascending=False).index
         )
-        gap = summary.loc["paper", "drop_rate"] - curve_drop_at(
-            summary.reset_index(), summary.loc["paper", "mean_excess_pct"]
-        )
-        print(f"| {name} | " + " | ".join(cells) + f" | {ranking} | {gap:+.3f} |", flush=True)
+        excess = summary.loc["paper", "mean_excess_pct"]
+        gaps = [
+            summary.loc["paper", r] - curve_at(summary.reset_index(), excess, r) for r in ("drop_rate", "success_rate")
+        ]
+        print(f"| {name} | " + " | ".join(cells) + f" | {ranking} | {gaps[0]:+.3f}, {gaps[1]:+.3f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -53,23 +53,20 @@ def _bins(values: np.ndarray, upper: tuple[float, ...]) -> tuple[np.ndarray, np.
 
 
 def group_keys(rows: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
-    """For each grouping ("all", "cof_band" and GROUPINGS), the rows with columns group, low,
-    high and x (the grouped value)."""
-    keys = [("all", pd.DataFrame({"group": "all", "low": np.nan, "high": np.nan, "x": np.nan}, index=rows.index))]
+    """For each grouping ("all", "cof_band" and GROUPINGS), the rows with columns group (the bin's
+    number), low, high and x (the grouped value)."""
+    n = len(rows)
+    keys = [
+        ("all", pd.DataFrame({"group": np.zeros(n, int), "low": np.nan, "high": np.nan, "x": np.nan}, index=rows.index))
+    ]
     cof = rows["cof"].to_numpy(float)
     band = cof_band(cof)
-    keys.append(
-        ("cof_band", pd.DataFrame({"group": band.astype(str), "low": band, "high": band, "x": cof}, index=rows.index))
-    )
+    number = np.searchsorted(np.asarray(BAND_CENTRES), band)
+    keys.append(("cof_band", pd.DataFrame({"group": number, "low": band, "high": band, "x": cof}, index=rows.index)))
     for grouping, (column, upper) in GROUPINGS.items():
         values = rows[column].to_numpy(float)
         index, low, high = _bins(values, upper)
-        keys.append(
-            (
-                grouping,
-                pd.DataFrame({"group": index.astype(str), "low": low, "high": high, "x": values}, index=rows.index),
-            )
-        )
+        keys.append((grouping, pd.DataFrame({"group": index, "low": low, "high": high, "x": values}, index=rows.index)))
     return keys
 
 
@@ -102,19 +99,22 @@ def tally(table: pd.DataFrame, reference: str | None) -> pd.DataFrame:
 
 def _paired(table: pd.DataFrame, counts: pd.DataFrame, reference: str | None) -> pd.DataFrame:
     counts = counts.assign(**{name: 0.0 for name in PAIRED})
-    if reference is None or reference not in set(table["controller"]):
+    labels = table["controller"].to_numpy()
+    if reference is None or not (labels == reference).any():
         return counts
-    base = table[table["controller"] == reference].set_index("episode")
-    for label, rows in table.groupby("controller", sort=False):
-        mine = rows.set_index("episode")
-        common = mine.index.intersection(base.index)
-        ok = mine.loc[common, "feasible"].to_numpy(bool)
-        theirs, ours = base.loc[common, "dropped"].to_numpy(bool) & ok, mine.loc[common, "dropped"].to_numpy(bool) & ok
+    episode, feasible = table["episode"].to_numpy(), table["feasible"].to_numpy(bool)
+    dropped = table["dropped"].to_numpy(bool) & feasible
+    mine = labels == reference
+    order = np.argsort(episode[mine], kind="stable")
+    base_episode, base_dropped = episode[mine][order], dropped[mine][order]
+    for label in dict.fromkeys(labels):
+        rows = labels == label
+        at = np.clip(np.searchsorted(base_episode, episode[rows]), 0, base_episode.size - 1)
+        common = base_episode[at] == episode[rows]
+        theirs, ours = base_dropped[at] & common, dropped[rows] & common
         where = (counts["controller"] == label) & (counts["grouping"] == "all")
-        counts.loc[where, PAIRED[0]], counts.loc[where, PAIRED[1]] = (
-            float((theirs & ~ours).sum()),
-            float((ours & ~theirs).sum()),
-        )
+        counts.loc[where, PAIRED[0]] = float((theirs & ~ours).sum())
+        counts.loc[where, PAIRED[1]] = float((ours & ~theirs).sum())
     return counts
 
 
