@@ -40,7 +40,7 @@ from smds_cli.control.scenarios import (
     override,
     scenario_record,
 )
-from smds_cli.control.simulation import simulate
+from smds_cli.control.simulation import simulate_all
 from smds_cli.control.tallies import cause_table, group_table, merge, paired_table, summary_table, tally
 from smds_cli.errors import InputDataError
 from smds_cli.workers import default_workers, map_in_order
@@ -88,13 +88,11 @@ def _servo(controller: Controller) -> tuple[float | None, bool]:
 def _run_unit(unit: tuple[Sequence[Controller], Scenario, int, int, int, str | None, bool]):
     controllers, scenario, seed, start, stop, reference, keep = unit
     episodes = draw_episodes(scenario, seed, start, stop)
-    shared: dict = {}
-    tables = []
-    for controller in controllers:
-        outcome = simulate(controller, episodes, scenario, shared)
-        tables.append(
-            episode_table(controller.label, episodes, scenario, shared["required"], outcome, *_servo(controller))
-        )
+    outcomes, required = simulate_all(controllers, episodes, scenario)
+    tables = [
+        episode_table(c.label, episodes, scenario, required, outcome, *_servo(c))
+        for c, outcome in zip(controllers, outcomes)
+    ]
     table = pd.concat(tables, ignore_index=True)
     return tally(table, reference), (table if keep else None)
 

@@ -23,7 +23,7 @@ acceleration at each ms's start; the tests hold the two to the same verdicts.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -32,20 +32,35 @@ from smds_cli.control.hold_steps import HoldState, finish_safe, slide_substeps, 
 from smds_cli.control.loads import interval_bounds_gf
 from smds_cli.control.ramps import ramp_value
 from smds_cli.control.scenarios import SENSOR_STEP_S, Scenario
-from smds_cli.control.slip_sensor import history_words, new_history, pending, reading_ago
+from smds_cli.control.slip_sensor import ALL_ONES, history_words, new_history, pending, reading_ago
 
 
 @dataclass(frozen=True)
 class HoldPlan:
-    """How each lifted episode's hold starts: the grip at lift-off and the first command (gf), the
-    servo's gain (None: open-loop), whether the lift's slip is still sensed after lift-off (the
-    reactive servo's), and the actuator's rate."""
+    """How each lifted episode's hold starts (one entry per episode): the grip at lift-off and the
+    first command (gf), the servo's gain (NaN: open-loop), whether the lift's slip is still
+    sensed after lift-off (the reactive servo's), and the actuator's rate (gf/s). ``of`` builds
+    one from numbers; ``join`` puts several controllers' side by side, to run as one."""
 
     grip_gf: np.ndarray
     command_gf: np.ndarray
-    gain_per_s: float | None
-    sensed_before: bool
-    rate_gfs: float
+    gain_per_s: np.ndarray
+    sensed_before: np.ndarray
+    rate_gfs: np.ndarray
+
+    @classmethod
+    def of(cls, grip_gf, command_gf=None, gain_per_s: float | None = None, sensed_before: bool = False,
+           rate_gfs: float = 3000.0) -> HoldPlan:  # fmt: skip
+        grip = np.atleast_1d(np.asarray(grip_gf, dtype=float))
+        command = (
+            grip.copy() if command_gf is None else np.broadcast_to(np.asarray(command_gf, float), grip.shape).copy()
+        )
+        gain = np.full(grip.shape, np.nan if gain_per_s is None else float(gain_per_s))
+        return cls(grip, command, gain, np.full(grip.shape, bool(sensed_before)), np.full(grip.shape, float(rate_gfs)))
+
+    @classmethod
+    def join(cls, plans: list[HoldPlan]) -> HoldPlan:
+        return cls(*(np.concatenate([getattr(p, f.name) for p in plans]) for f in fields(cls)))
 
 
 @dataclass(frozen=True)
@@ -109,38 +124,44 @@ def _outcome(state: HoldState) -> HoldOutcome:
     )
 
 
-def run_hold(episodes: Episodes, scenario: Scenario, plan: HoldPlan, grid: HoldGrid | None = None) -> HoldOutcome:
-    """Every episode's hold from ``plan`` (see the module's steps); ``grid`` is hold_grid's for
-    these episodes, when already made."""
-    grid = hold_grid(episodes, scenario) if grid is None else grid
-    step_ms, end_ms, lag_ms = grid.step_ms, grid.end_ms, latency_ms(episodes)
+def run_hold(
+    episodes: Episodes,
+    scenario: Scenario,
+    plan: HoldPlan,
+    grid: HoldGrid | None = None,
+    origin: np.ndarray | None = None,
+) -> HoldOutcome:
+    """Every episode's hold from ``plan`` (see the module's steps). ``grid`` is hold_grid's, when
+    already made, for the episodes ``origin`` picks each row from (the rows may repeat an episode,
+    one per controller; by default the grid is these episodes' own)."""
+    if grid is None:
+        grid, origin = hold_grid(episodes, scenario), None
+    origin = np.arange(episodes.size) if origin is None else origin
+    step_ms, end_ms = grid.step_ms, grid.end_ms[origin]
     words = history_words(int(round(scenario.slip_latency_s.high / SENSOR_STEP_S)))
+    history = new_history(episodes.size, words, False)
+    history[plan.sensed_before] = ALL_ONES
+    growth = np.where(np.isnan(plan.gain_per_s), 1.0, np.exp(np.nan_to_num(plan.gain_per_s) * step_ms * SENSOR_STEP_S))
     state = HoldState.start(
-        episodes, plan.grip_gf, plan.command_gf, new_history(episodes.size, words, plan.sensed_before)
+        episodes, plan.grip_gf, plan.command_gf, history, plan.rate_gfs, growth, latency_ms(episodes)
     )
-    if episodes.size == 0:
-        return _outcome(state)
     steps, bounds, ahead = grid.bounds.shape[1], grid.bounds, grid.ahead
-    growth = None if plan.gain_per_s is None else float(np.exp(plan.gain_per_s * step_ms * SENSOR_STEP_S))
     for step in range(steps):
         live = state.index
         if live.size == 0:
             break
-        if growth is not None:
-            sensed = reading_ago(state.history, lag_ms[live])
-            state.command = np.where(sensed, np.minimum(state.command * growth, scenario.grip_limit_gf), state.command)
+        servo = state.servo & reading_ago(state.history, state.lag_ms)
+        state.command = np.where(servo, np.minimum(state.command * state.growth, scenario.grip_limit_gf), state.command)
         first_ms = step * step_ms
         length_ms = np.clip(end_ms[live] - first_ms, 0, step_ms)
-        reached = ramp_value(state.grip, state.command, plan.rate_gfs, length_ms * SENSOR_STEP_S)
-        risk = state.sliding | (bounds[live, step] > np.minimum(state.grip, reached))
-        slide_substeps(state, episodes, scenario, plan.rate_gfs, np.flatnonzero(risk), first_ms, length_ms)
-        step_grip(state, episodes, plan.rate_gfs, first_ms, length_ms, ~risk)
+        reached = ramp_value(state.grip, state.command, state.rate, length_ms * SENSOR_STEP_S)
+        risk = state.sliding | (bounds[origin[live], step] > np.minimum(state.grip, reached))
+        slide_substeps(state, episodes, scenario, np.flatnonzero(risk), first_ms, length_ms)
+        step_grip(state, episodes, first_ms, length_ms, ~risk)
         ended = (first_ms + step_ms >= end_ms[live]) | state.dropped_now
-        safe = ~ended & ~state.sliding & (np.minimum(state.grip, state.command) >= ahead[live, step + 1])
-        safe &= ~pending(state.history, lag_ms[live]) if growth is not None else True
+        safe = ~ended & ~state.sliding & (np.minimum(state.grip, state.command) >= ahead[origin[live], step + 1])
+        safe &= ~(state.servo & pending(state.history, state.lag_ms))
         now_ms = first_ms + step_ms
-        finish_safe(
-            state, episodes, plan.rate_gfs, safe, now_ms * SENSOR_STEP_S, (end_ms[live] - now_ms) * SENSOR_STEP_S
-        )
+        finish_safe(state, episodes, safe, now_ms * SENSOR_STEP_S, (end_ms[live] - now_ms) * SENSOR_STEP_S)
         state.retire(ended | safe)
     return _outcome(state)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from smds_cli.control.episodes import Episodes, hold_end_s
-from smds_cli.control.transport import STANDARD_GRAVITY, acceleration_m_s2, peak_load_factor
+from smds_cli.control.transport import PEAK_PHASE, STANDARD_GRAVITY, acceleration_m_s2, peak_load_factor
 
 # Why a slide began: the largest share of L - 2 mu_s Fn at its start (docs/benchmark.md).
 CAUSES = ("never_lifted", "weight", "carry", "bump", "friction_loss", "crushed")
@@ -74,13 +74,29 @@ def holding_grip_gf(episodes: Episodes, start_s: np.ndarray, end_s: np.ndarray) 
 
 
 def interval_bounds_gf(episodes: Episodes, starts_s: np.ndarray, step_s: float) -> np.ndarray:
-    """An upper bound of the least holding grip over each [t_k, t_k + step] (episodes x times):
-    the largest load over the interval (the carry's exact peak there, plus the bump if it is on at
-    any instant) over twice the lowest mu_s in it. The fast path sub-steps only where a grip is
-    below it; being above it means no slide can start in the interval."""
+    """An upper bound of the least holding grip over each [t_k, t_k + step] (episodes x times, the
+    times evenly ``step_s`` apart): the largest load over the interval (the carry's exact peak
+    there, plus the bump if it is on at any instant) over twice the lowest mu_s in it. The fast
+    path sub-steps only where a grip is below it; being above it means no slide can start in the
+    interval.
+
+    The carry's load factor peaks at an end of an interval, or at the move's peak s* T inside it
+    (transport.py); so the factor is taken at the interval ends once, and at s* T in the one
+    interval that holds it.
+    """
     start = np.asarray(starts_s, float)[None, :]
     end = start + step_s
-    factor = peak_load_factor(episodes.move_distance_m[:, None], episodes.move_duration_s[:, None], start, end)
+    ends = np.concatenate([start, end[:, -1:]], axis=1)
+    distance, duration = episodes.move_distance_m[:, None], episodes.move_duration_s[:, None]
+    at_ends = 1.0 + acceleration_m_s2(ends, distance, duration) / STANDARD_GRAVITY
+    factor = np.maximum(at_ends[:, :-1], at_ends[:, 1:])
+    peak_s = PEAK_PHASE * episodes.move_duration_s
+    holding = np.floor(np.round((peak_s - start[0, 0]) / step_s, 9)).astype(int)
+    inside = np.flatnonzero((holding >= 0) & (holding < start.shape[1]))
+    peak = peak_load_factor(
+        episodes.move_distance_m[inside], episodes.move_duration_s[inside], peak_s[inside], peak_s[inside]
+    )
+    factor[inside, holding[inside]] = np.maximum(factor[inside, holding[inside]], peak)
     bump_end = episodes.bump_time_s + episodes.bump_duration_s
     bumped = (episodes.bump_time_s[:, None] <= end) & (bump_end[:, None] > start)
     load = episodes.weight_gf[:, None] * factor + np.where(bumped, episodes.bump_gf[:, None], 0.0)

@@ -4,7 +4,8 @@ became of each episode: lifted or not, dropped or crushed, why and when, and wha
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
 
 import numpy as np
 import pandas as pd
@@ -106,22 +107,34 @@ def hold_plan(controller: Controller, lift: Liftoff, scenario: Scenario) -> Hold
     up = lift.lifted
     servo = None if isinstance(controller, Oracle) else controller.servo
     gain = None if servo is None else servo.gain_per_s
-    return HoldPlan(
-        lift.liftoff_grip_gf[up], lift.command_gf[up], gain, isinstance(controller, Reactive), scenario.grip_rate_gfs
-    )
+    sensed = isinstance(controller, Reactive)
+    return HoldPlan.of(lift.liftoff_grip_gf[up], lift.command_gf[up], gain, sensed, scenario.grip_rate_gfs)
 
 
-def simulate(controller: Controller, episodes: Episodes, scenario: Scenario, shared: dict | None = None) -> Outcome:
-    """What ``controller`` does in every one of ``episodes``. ``shared`` keeps what every
-    controller on the same episodes can reuse: the least holding grip, the hold's grid, the paper
-    loop's lift per margin policy (paper and hybrid:paper lift alike)."""
-    shared = {} if shared is None else shared
-    if "grid" not in shared:
-        shared["required"], shared["grid"] = required_grip_gf(episodes, scenario), hold_grid(episodes, scenario)
-    lift = _liftoff(controller, episodes, scenario, shared["required"], shared)
-    up = np.flatnonzero(lift.lifted)
-    hold = run_hold(episodes.take(up), scenario, hold_plan(controller, lift, scenario), shared["grid"].take(up))
-    return combine(lift, hold, episodes.crush_gf)
+def _split(hold: HoldOutcome, counts: list[int]) -> list[HoldOutcome]:
+    edges = np.cumsum([0, *counts])
+    return [HoldOutcome(*(getattr(hold, f.name)[a:b] for f in fields(HoldOutcome))) for a, b in zip(edges, edges[1:])]
+
+
+def simulate_all(controllers: Sequence[Controller], episodes: Episodes, scenario: Scenario) -> tuple[list, np.ndarray]:
+    """What every controller does in every one of ``episodes``, and the least holding grip: each
+    controller's lift (the paper loop's once per margin policy: paper and hybrid:paper lift
+    alike), then every controller's hold in one loop (their episodes side by side), so that the
+    hold's work per control step is shared."""
+    required, grid = required_grip_gf(episodes, scenario), hold_grid(episodes, scenario)
+    cache: dict = {}
+    lifts = [_liftoff(c, episodes, scenario, required, cache) for c in controllers]
+    ups = [np.flatnonzero(lift.lifted) for lift in lifts]
+    index = np.concatenate(ups) if ups else np.zeros(0, int)
+    plan = HoldPlan.join([hold_plan(c, lift, scenario) for c, lift in zip(controllers, lifts)])
+    hold = run_hold(episodes.take(index), scenario, plan, grid, index)
+    holds = _split(hold, [up.size for up in ups])
+    return [combine(lift, part, episodes.crush_gf) for lift, part in zip(lifts, holds)], required
+
+
+def simulate(controller: Controller, episodes: Episodes, scenario: Scenario) -> Outcome:
+    """What ``controller`` does in every one of ``episodes``."""
+    return simulate_all([controller], episodes, scenario)[0][0]
 
 
 def grasp_trace(policy: MarginPolicy | MarginController, episodes: Episodes, scenario: Scenario) -> pd.DataFrame:

@@ -4,7 +4,6 @@ scenario around it, and its row as the brute-force path reads it."""
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
@@ -35,8 +34,7 @@ def episodes(count: int = 1, **values):
 
 def plan(grip_gf, command_gf=None, gain_per_s=None, sensed_before=False, rate_gfs=3000.0, count: int = 1) -> HoldPlan:
     grip = np.broadcast_to(np.asarray(grip_gf, float), (count,)).copy()
-    command = grip.copy() if command_gf is None else np.broadcast_to(np.asarray(command_gf, float), (count,)).copy()
-    return HoldPlan(grip, command, gain_per_s, sensed_before, rate_gfs)
+    return HoldPlan.of(grip, command_gf, gain_per_s, sensed_before, rate_gfs)
 
 
 def hold(task, chosen, how):
@@ -50,7 +48,10 @@ def row(task, chosen, how: HoldPlan, i: int = 0) -> dict:
         name: getattr(task, name) for name in ("hold_step_s", "grip_rate_gfs", "slip_speed_mm_s", "drop_slide_mm")
     }
     values |= {"grip_limit_gf": task.grip_limit_gf, "hold_end_s": hold_end_s(chosen, task)[i]}
-    values |= {"liftoff_grip_gf": how.grip_gf[i], "command_gf": how.command_gf[i], "sensed_before": how.sensed_before}
-    values["servo_gain_per_s"] = math.nan if how.gain_per_s is None else how.gain_per_s
-    values["grip_rate_gfs"] = how.rate_gfs
+    values |= {
+        "liftoff_grip_gf": how.grip_gf[i],
+        "command_gf": how.command_gf[i],
+        "sensed_before": how.sensed_before[i],
+    }
+    values["servo_gain_per_s"], values["grip_rate_gfs"] = how.gain_per_s[i], how.rate_gfs[i]
     return values
