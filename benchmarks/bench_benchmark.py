@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import time
 
 import numpy as np
@@ -47,6 +48,13 @@ def brute_force(batch, sample: int) -> tuple[float, int, bool]:
     return time.perf_counter() - start, len(rows), bool(np.array_equal(verdicts, rows["dropped"].to_numpy()))
 
 
+def cpu_s() -> float:
+    """CPU seconds used so far by this process and its finished workers (less disturbed by other
+    work on the machine than the wall clock)."""
+    own, workers = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + workers.ru_utime + workers.ru_stime
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100_000)
@@ -57,20 +65,22 @@ def main() -> None:
     work = args.episodes * len(controllers)
     print(f"load average before: {os.getloadavg()[0]:.2f} (other work on the machine slows every figure)")
     run_benchmark(controllers, scenario, 1000, seed=1, jobs=1)  # warm-up: imports, compiled systems
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), cpu_s()
     result = run_benchmark(controllers, scenario, args.episodes, seed=1, keep_episodes=False)
-    batch_s = time.perf_counter() - start
-    start = time.perf_counter()
+    batch_s, batch_cpu = time.perf_counter() - start, cpu_s() - cpu
+    start, cpu = time.perf_counter(), cpu_s()
     run_benchmark(controllers, scenario, args.episodes, seed=1, jobs=1, keep_episodes=False)
-    serial_s = time.perf_counter() - start
+    serial_s, serial_cpu = time.perf_counter() - start, cpu_s() - cpu
     rows = run_benchmark(controllers, scenario, args.sample, seed=1, jobs=1).episodes
     single_s, single_same = one_at_a_time(controllers, scenario, args.sample, rows)
     brute_s, brute_rows, brute_same = brute_force(rows, args.sample)
     per_batch = serial_s / work
     print(f"{args.episodes:,} episodes x {len(controllers)} controllers ({scenario.name}), seed 1")
     jobs = default_jobs(work)
-    print(f"smds benchmark, {jobs} process(es): {batch_s:6.2f} s ({work / batch_s:,.0f} controller-episodes/s)")
-    print(f"smds benchmark, one process:    {serial_s:6.2f} s ({work / serial_s:,.0f} controller-episodes/s)")
+    print(f"smds benchmark, {jobs} process(es): {batch_s:6.2f} s ({work / batch_s:,.0f} controller-episodes/s), "
+          f"{batch_cpu:.1f} CPU s")  # fmt: skip
+    print(f"smds benchmark, one process:    {serial_s:6.2f} s ({work / serial_s:,.0f} controller-episodes/s), "
+          f"{serial_cpu:.1f} CPU s")  # fmt: skip
     print(f"under 60 s: {batch_s < 60}")
     per_single = single_s / (args.sample * len(controllers))
     print(

@@ -182,3 +182,15 @@ def test_controllers_stay_within_the_hand(label):
     np.testing.assert_array_equal(outcome.lifted, episodes.slip_grip_gf <= scenario.grip_limit_gf)
     assert np.all(outcome.peak_grip_gf[outcome.lifted] >= outcome.liftoff_grip_gf[outcome.lifted])
     assert set(outcome.cause[~outcome.lifted]) <= {"never_lifted", "crushed"}
+
+
+def test_reactive_meets_the_actuators_rate_on_heavy_slippery_objects():
+    # Its grip grows at 1.998 x grip per s until that is the actuator's 3000 gf/s, at 3000 / 1.998
+    # = 1501.5 gf; then linearly at 3000 gf/s. A slip grip of 2000 gf is reached at
+    # ln(1501.5 / 20) / 1.998 + (2000 - 1501.5) / 3000 s.
+    gain = np.log(1.002) / 0.001
+    knee = 3000 / gain
+    outcome = simulate(parse_controller("reactive"), made_episodes(weight_gf=800.0, cof=0.2), load_scenario("static"))
+    expected = np.log(knee / 20) / gain + (2000 - knee) / 3000
+    assert outcome.liftoff_s[0] == pytest.approx(expected, rel=1e-9)
+    assert outcome.liftoff_grip_gf[0] == pytest.approx(2000.0)
