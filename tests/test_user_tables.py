@@ -51,3 +51,37 @@ def test_no_table_text_escapes_the_error_family(tmp_path, text, lenient):
         read_csv_table(path, InputDataError, lenient=lenient)
     except InputDataError as problem:
         assert "\n" not in str(problem)
+
+
+def test_comments_are_lines_that_start_with_a_hash(tmp_path):
+    # '#' inside a cell is text (it cut rows short before: "P#1,..." read as "P"); a line whose
+    # first non-blank character is '#' is a comment, also between rows; a quoted cell may span a
+    # line that starts with '#'. Truth: the cells written.
+    path = tmp_path / "table.csv"
+    path.write_text('# header note\nname,value\nP#1,1\n   # aside\nP#2,2 \n"two\n# lines",3\n')
+    table = read_csv_table(path, InputDataError, ("name",))
+    assert table["name"].tolist() == ["P#1", "P#2", "two\n# lines"] and table["value"].tolist() == [1, 2, 3]
+    plain = tmp_path / "plain.csv"
+    plain.write_text("name,value\nP#1,1\n#P2,2\n")
+    assert read_csv_table(plain, InputDataError, ("name",))["name"].tolist() == ["P#1"]
+
+
+def test_a_column_named_twice_is_an_error_naming_both(tmp_path):
+    # pandas renames the second "Ft_s" to "Ft_s.1" without a word; which one was meant is unknown.
+    path = tmp_path / "table.csv"
+    path.write_text("Ft_s,Fn_s, Ft_s\n1,2,3\n")
+    with pytest.raises(InputDataError, match=r"column 'Ft_s' appears twice \(columns 1 and 3\)"):
+        read_csv_table(path, InputDataError)
+    trailing = tmp_path / "trailing.csv"
+    trailing.write_text("Ft_s,Fn_s,,\n1,2,,\n")  # empty names, as trailing commas leave, are no repeat
+    assert list(read_csv_table(trailing, InputDataError).columns[:2]) == ["Ft_s", "Fn_s"]
+
+
+def test_a_table_past_the_size_limit_is_one_line(tmp_path, monkeypatch):
+    import smds_cli.user_tables as user_tables
+
+    path = tmp_path / "table.csv"
+    path.write_text("a\n" + "1\n" * 600)  # 1,202 bytes against a limit of 1,000 set here
+    monkeypatch.setattr(user_tables, "MAX_TABLE_BYTES", 1000)
+    with pytest.raises(InputDataError, match=r"holds 0.00115 MiB, more than a table may \(0.000954 MiB\)"):
+        read_csv_table(path, InputDataError)

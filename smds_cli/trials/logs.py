@@ -7,6 +7,7 @@ are accepted. A reader for another log format returns the same :class:`TrialLog`
 
 from __future__ import annotations
 
+import csv
 import io
 import os
 import stat
@@ -18,11 +19,16 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.errors import TrialRejected
+from smds_cli.user_tables import first_line
 
 FORCE_CHANNELS = ("grip_thumb", "grip_index", "base")
 EXPECTED_FORCES = tuple(f"{channel}_gf" for channel in FORCE_CHANNELS)
 GF_PER_NEWTON = 101.9716
+UNITS = (("_gf", 1.0), ("_N", GF_PER_NEWTON))  # a force channel's name ends in its unit
 MAX_BAD_ROW_FRACTION = 0.01
+MAX_LOG_BYTES = 256 * 2**20  # one trial's log; a 1 kHz log of four channels that long lasts hours
+MAX_READING_GF = 1e7  # a force past this (10 t) is no reading of a grip-lift rig: that row is bad
+MAX_TIME_S = 1e12  # a time past this (31,700 years) is no clock: the log's time is bad
 
 
 @dataclass(frozen=True)
@@ -36,14 +42,30 @@ class TrialLog:
     dropped_rows: int
 
 
-def _force_column(columns: list[str], channel: str) -> tuple[str, float]:
-    if f"{channel}_gf" in columns:
-        return f"{channel}_gf", 1.0
-    if f"{channel}_N" in columns:
-        return f"{channel}_N", GF_PER_NEWTON
-    raise TrialRejected(
-        "bad_columns", f"the log has no {channel}_gf (or {channel}_N) column (its columns: {', '.join(columns)})"
-    )
+def _position(columns: list[str], name: str) -> int:
+    """Where the column ``name`` is; a name the header gives twice is ambiguous."""
+    where = [k for k, column in enumerate(columns) if column == name]
+    if len(where) > 1:
+        raise TrialRejected(
+            "bad_columns", f"the log names {name} twice (columns {where[0] + 1} and {where[1] + 1}): which is it?"
+        )
+    return where[0]
+
+
+def _force_column(columns: list[str], channel: str) -> tuple[int, float]:
+    """The position of a force channel's column and its factor to gf, found by name."""
+    found = [(channel + suffix, factor) for suffix, factor in UNITS if channel + suffix in columns]
+    if len(found) > 1:
+        raise TrialRejected(
+            "bad_columns", f"the log has both {found[0][0]} and {found[1][0]}: which one is the {channel} channel?"
+        )
+    if not found:
+        shown = ", ".join(columns) if len(", ".join(columns)) <= 200 else ", ".join(columns)[:197] + "..."
+        raise TrialRejected(
+            "bad_columns", f"the log has no {channel}_gf (or {channel}_N) column (its columns: {shown})"
+        )
+    name, factor = found[0]
+    return _position(columns, name), factor
 
 
 def _header_found(header: str) -> str:
@@ -57,12 +79,19 @@ def _header_found(header: str) -> str:
 
 
 def _read_bytes(path: Path) -> bytes:
-    """The log's bytes; only a regular file is opened (a FIFO or device could block forever)."""
+    """The log's bytes; only a regular file is opened (a FIFO or device could block forever), and
+    only up to ``MAX_LOG_BYTES``."""
     try:
-        mode = path.stat().st_mode
-        if not stat.S_ISREG(mode):
-            kind = "a folder" if stat.S_ISDIR(mode) else "not a regular file (a FIFO, socket or device)"
+        status = path.stat()
+        if not stat.S_ISREG(status.st_mode):
+            kind = "a folder" if stat.S_ISDIR(status.st_mode) else "not a regular file (a FIFO, socket or device)"
             raise TrialRejected("unreadable", f"the log file {path.name} is {kind}")
+        if status.st_size > MAX_LOG_BYTES:
+            raise TrialRejected(
+                "unreadable",
+                f"the log file {path.name} holds {status.st_size / 2**20:.3g} MiB, more than the "
+                f"{MAX_LOG_BYTES / 2**20:.3g} MiB one trial's log may: split it into one log per trial",
+            )
         raw = path.read_bytes()
     except FileNotFoundError:
         raise TrialRejected("missing", f"the log file {path.name} does not exist") from None
@@ -82,79 +111,115 @@ def _after_comments(raw: bytes) -> bytes:
     return body.lstrip(b"\r\n")
 
 
+def _header_columns(body: bytes) -> tuple[str, list[str]]:
+    """The header line and its column names, read as CSV (a quoted name may hold a comma)."""
+    header = body.split(b"\n", 1)[0].decode("utf-8", errors="replace").strip()
+    if header.count('"') % 2:
+        raise TrialRejected("bad_columns", f"the log's header has an unclosed quote ({_header_found(header)})")
+    return header, [column.strip() for column in next(csv.reader([header]), [])]
+
+
 def _parse(body: bytes, wanted: list[int], n_columns: int, dtype) -> pd.DataFrame:
-    # Bytes that are not UTF-8 become U+FFFD, so such a cell is non-numeric (its row is dropped
-    # and counted) instead of losing the whole log. Spaces around numbers need no option (the
-    # parser's float conversion skips them); picking columns costs a fifth of the parse, so it
-    # is asked for only when the log has columns beyond the four. low_memory=False parses the
-    # log in one piece (a tenth faster on logs of a few thousand rows; the dtype is given).
-    # index_col=False: a row with more fields than the header (a trailing comma, as some
-    # exporters write) keeps its first fields instead of turning the first column into an index;
-    # pandas warns about the extra fields, which carry nothing the log format defines.
+    # The header was read by csv (header_columns); pandas reads the rows only, by position, so the
+    # two can never disagree on which column is which. Bytes that are not UTF-8 become U+FFFD, so
+    # such a cell is non-numeric (its row is dropped and counted) instead of losing the whole log.
+    # Spaces around numbers need no option (the parser's float conversion skips them); picking
+    # columns costs a fifth of the parse, so it is asked for only when the log has columns beyond
+    # the four. low_memory=False parses the log in one piece (a tenth faster on logs of a few
+    # thousand rows; the dtype is given). index_col=False: a row with more fields than the header
+    # (a trailing comma, as some exporters write) keeps its first fields; a shorter one has
+    # missing cells (its row is dropped and counted).
     options = {"encoding_errors": "replace", "index_col": False, "low_memory": False}
     if wanted != list(range(n_columns)):
         options["usecols"] = wanted
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", pd.errors.ParserWarning)
-        return pd.read_csv(io.BytesIO(body), dtype=dtype, **options)
+        return pd.read_csv(
+            io.BytesIO(body), header=None, names=list(range(n_columns)), skiprows=1, dtype=dtype, **options
+        )
 
 
-def _numeric_columns(body: bytes, columns: list[str], names: list[str]) -> np.ndarray:
-    """The named columns as floats; cells that are missing or not numbers become NaN."""
-    wanted = [columns.index(name) for name in names]
+def _numeric_columns(body: bytes, n_columns: int, wanted: list[int]) -> np.ndarray:
+    """The columns at ``wanted`` as floats, in that order; cells missing or not numbers become NaN."""
     try:
         try:
-            frame = _parse(body, wanted, len(columns), np.float64)
+            frame = _parse(body, wanted, n_columns, np.float64)
         except ValueError as error:  # a non-numeric cell somewhere: parse as text, then coerce
             if isinstance(error, (pd.errors.ParserError, pd.errors.EmptyDataError)):
                 raise
-            frame = _parse(body, wanted, len(columns), str).apply(pd.to_numeric, errors="coerce")
+            frame = _parse(body, wanted, n_columns, str).apply(pd.to_numeric, errors="coerce")
     except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError) as error:
-        raise TrialRejected("unreadable", f"the log is not a readable CSV ({str(error).splitlines()[0]})") from None
-    # usecols keeps the file's column order; put the columns in the order asked for.
-    data = frame.to_numpy(dtype=float)
-    return data if wanted == sorted(wanted) else data[:, np.argsort(np.argsort(wanted))]
+        raise TrialRejected("unreadable", f"the log is not a readable CSV ({first_line(error)})") from None
+    return frame[wanted].to_numpy(dtype=float)  # by name (the position), in the order asked for
+
+
+def _bad_rows(data: np.ndarray) -> np.ndarray | None:
+    """Which rows hold a value that is missing, not finite, or past ``MAX_READING_GF`` (forces) or
+    ``MAX_TIME_S`` (time, the first column); None when every row is good (one sum and one maximum
+    decide that, a tenth of what the per-row check costs)."""
+    with np.errstate(over="ignore", invalid="ignore"):  # inf - inf or an overflow: the long way
+        total = np.add.reduce(data, axis=None)
+        if np.isfinite(total) and float(np.abs(data[:, 1:]).max(initial=0.0)) <= MAX_READING_GF:
+            if float(np.abs(data[:, 0]).max(initial=0.0)) <= MAX_TIME_S:
+                return None
+        limits = np.array([MAX_TIME_S] + [MAX_READING_GF] * (data.shape[1] - 1))
+        return ~(np.abs(data) <= limits).all(axis=1)  # NaN compares False: bad
+
+
+def usable_log(log: TrialLog) -> TrialLog:
+    """The log as the analysis takes it, from any reader: four 1-D float64 arrays of one length,
+    rows with a missing, non-finite or impossible value dropped and counted (more than 1 % of them
+    rejects the trial, ``bad_rows``), and time strictly increasing (``bad_time``)."""
+    arrays = [np.asarray(a) for a in (log.time_s, log.grip_thumb_gf, log.grip_index_gf, log.base_gf)]
+    if any(a.ndim != 1 for a in arrays) or len({a.size for a in arrays}) > 1:
+        shapes = ", ".join(str(a.shape) for a in arrays)
+        raise TrialRejected("bad_rows", f"the log's channels are not four series of one length (shapes {shapes})")
+    if arrays[0].size == 0:
+        raise TrialRejected("empty", "the log has no samples")
+    try:
+        data = np.column_stack([a.astype(np.float64, copy=False) for a in arrays])
+    except (TypeError, ValueError):
+        raise TrialRejected("bad_rows", "the log's channels do not hold numbers") from None
+    bad = _bad_rows(data)
+    dropped = 0 if bad is None else int(bad.sum())
+    if dropped > MAX_BAD_ROW_FRACTION * data.shape[0]:
+        raise TrialRejected(
+            "bad_rows",
+            f"{dropped} of {data.shape[0]} rows have a missing, non-numeric or impossible value "
+            f"(more than {MAX_BAD_ROW_FRACTION:.0%}; forces must lie within +-{MAX_READING_GF:g} gf)",
+        )
+    data = data[~bad] if dropped else data
+    time_s = data[:, 0]
+    steps = np.diff(time_s)
+    if steps.size and not (steps > 0).all():
+        row = int(np.flatnonzero(~(steps > 0))[0])
+        raise TrialRejected(
+            "bad_time", f"time_s does not strictly increase (at {time_s[row + 1]:g} s after {time_s[row]:g} s)"
+        )
+    if not dropped and all(a.dtype == np.float64 and a.flags.c_contiguous for a in arrays):
+        return log
+    time_s, *forces = data.T.copy()  # each channel contiguous
+    return TrialLog(time_s, *forces, log.dropped_rows + dropped)
 
 
 def read_log(path: str | os.PathLike) -> TrialLog:
     """Read one log; raises :class:`TrialRejected` with the reason when it cannot be used.
 
-    Rows with a missing or non-numeric value are dropped and counted; more than 1 % of them
-    rejects the trial, as does time that does not strictly increase.
+    The header is read as CSV and each channel found by its name (any order, other columns
+    ignored). Rows with a missing or non-numeric value are dropped and counted; more than 1 % of
+    them rejects the trial, as does time that does not strictly increase (:func:`usable_log`).
     """
     raw = _read_bytes(Path(path))
     body = _after_comments(raw)
-    header = body.split(b"\n", 1)[0].decode("utf-8", errors="replace").strip()
-    columns = [c.strip() for c in header.split(",")]
+    header, columns = _header_columns(body)
     if "time_s" not in columns:
         raise TrialRejected("bad_columns", f"the log has no time_s column ({_header_found(header)})")
     sources = [_force_column(columns, channel) for channel in FORCE_CHANNELS]
-    names = ["time_s"] + [name for name, _ in sources]
-    data = _numeric_columns(body, columns, names)
+    wanted = [_position(columns, "time_s")] + [position for position, _ in sources]
+    data = _numeric_columns(body, len(columns), wanted)
     if data.shape[0] == 0:
         raise TrialRejected("empty", "the log has a header but no samples")
-    # One sum is finite only if every value is (a sum that overflows takes the long way, as
-    # does any NaN); a tenth of what the per-row check costs.
-    with np.errstate(over="ignore", invalid="ignore"):  # inf - inf or an overflow: the long way
-        total = np.add.reduce(data, axis=None)
-    good = None if np.isfinite(total) else np.isfinite(data).all(axis=1)
-    dropped = 0 if good is None else int(data.shape[0] - good.sum())
-    if dropped > MAX_BAD_ROW_FRACTION * data.shape[0]:
-        raise TrialRejected(
-            "bad_rows",
-            f"{dropped} of {data.shape[0]} rows have a missing or non-numeric value "
-            f"(more than {MAX_BAD_ROW_FRACTION:.0%})",
-        )
-    data = data[good] if dropped else data
-    time_s = data[:, 0]
-    steps = np.diff(time_s)
-    if steps.size and not (steps > 0).all():
-        row = int(np.flatnonzero(steps <= 0)[0])
-        raise TrialRejected(
-            "bad_time", f"time_s does not strictly increase (at {time_s[row + 1]:g} s after {time_s[row]:g} s)"
-        )
-    time_s, *forces = data.T.copy()  # each channel contiguous
-    for force, (_, factor) in zip(forces, sources):
+    for column, (_, factor) in enumerate(sources, start=1):
         if factor != 1.0:
-            force *= factor
-    return TrialLog(time_s, *forces, dropped)
+            data[:, column] *= factor
+    return usable_log(TrialLog(*np.ascontiguousarray(data.T), 0))

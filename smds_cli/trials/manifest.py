@@ -3,8 +3,9 @@
 A trial set is a folder with ``trials.csv`` (columns ``trial_id, subject, weight_gf, cof,
 repetition, file`` in any order, others kept) and the logs it names (paths inside the folder).
 A row the manifest gets wrong (a weight or CoF that is not a positive number, an empty or
-repeated trial_id, a file outside the folder) is that trial's problem, never the set's: it is
-kept with the reason, and the other trials are analysed.
+repeated trial_id, a file outside the folder, a log another row names already) is that trial's
+problem, never the set's: it is kept with the reason, and the other trials are analysed. A
+manifest that names a column twice is refused (which one would be meant?).
 """
 
 from __future__ import annotations
@@ -46,16 +47,18 @@ def _in_range(text: str, highest: float) -> float:
     return value if 0 < value <= highest else float("nan")
 
 
-def _inside(root: str, real_root: str, relative: str) -> bool:
-    """Whether a log path stays in the trial set's folder (``root``; ``real_root`` where it
-    resolves), as written and where it resolves (a symbolic link may point anywhere)."""
+def _resolved(root: str, real_root: str, relative: str) -> str:
+    """Where a log path leads (symbolic links followed) if it stays in the trial set's folder
+    (``root``; ``real_root`` where it resolves), as written and where it resolves (a link may
+    point anywhere); '' if it leaves it or names no file at all."""
     if not relative or os.path.isabs(relative) or "\x00" in relative:  # a NUL names no file at all
-        return False
+        return ""
     written = os.path.normpath(os.path.join(root, relative))
-    return written.startswith(root + os.sep) and os.path.realpath(written).startswith(real_root + os.sep)
+    real = os.path.realpath(written)
+    return real if written.startswith(root + os.sep) and real.startswith(real_root + os.sep) else ""
 
 
-def _row_problem(row: dict, root: str, real_root: str, seen: dict[str, int], number: int) -> str:
+def _row_problem(row: dict, root: str, real_root: str, seen: dict[str, int], logs: dict[str, int], number: int) -> str:
     for column, highest in HIGHEST.items():
         if np.isnan(_in_range(row[column], highest)):
             return f"row {number}, column {column}: expected a number in (0, {highest:g}], but got {row[column]!r}"
@@ -65,8 +68,15 @@ def _row_problem(row: dict, root: str, real_root: str, seen: dict[str, int], num
         return f"row {number}: duplicate trial_id {row['trial_id']!r} (first on row {seen[row['trial_id']]})"
     if not row["file"]:
         return f"row {number}, column file: empty (expected the log's path inside the trial set)"
-    if not _inside(root, real_root, row["file"]):
+    log = _resolved(root, real_root, row["file"])
+    if not log:
         return f"row {number}, column file: {row['file']!r} leaves the trial set folder"
+    if log in logs:
+        return (
+            f"row {number}, column file: {row['file']!r} is the log of row {logs[log]} too "
+            "(one log is one trial's recording)"
+        )
+    logs[log] = number
     return ""
 
 
@@ -89,14 +99,14 @@ def read_manifest(folder: str | os.PathLike) -> Manifest:
         table[column] = table[column].fillna("").astype(str).str.strip()
     root = os.path.normpath(os.path.abspath(folder))
     real_root = os.path.realpath(root)
-    problems, seen = {}, {}
+    problems, seen, logs = {}, {}, {}
     extra = table.attrs.get("extra_fields", {})
     for index, row in zip(table.index, table.to_dict(orient="records")):
         number = index + 2
         problem = (
             f"row {number} has {extra[index][1]}"
             if index in extra
-            else _row_problem(row, root, real_root, seen, number)
+            else _row_problem(row, root, real_root, seen, logs, number)
         )
         if problem:
             problems[index] = problem

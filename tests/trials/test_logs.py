@@ -44,7 +44,7 @@ def test_log_with_bom_crlf_comments_and_newtons(tmp_path):
         (
             LOG.replace("0.50,50.0", "0.50,oops", 1).replace("0.60,60.0", "0.60,", 1).replace("0.70,70.0", "0.70,-", 1),
             "bad_rows",
-            "3 of 200 rows have a missing or non-numeric value",
+            "3 of 200 rows have a missing, non-numeric or impossible value",
         ),
     ],
 )
@@ -131,3 +131,66 @@ def test_no_mutated_log_escapes_the_rejections(tmp_path, mutations):
         assert rejected.status and rejected.reason
         return
     assert log.time_s.size >= 1 and np.isfinite(log.base_gf).all() and (np.diff(log.time_s) > 0).all()
+
+
+@pytest.mark.parametrize(
+    ("header", "line"),
+    [
+        ('time_s,"sync, V",grip_thumb_gf,grip_index_gf,base_gf', "{t},5,{a},{b},{c}"),
+        ('"time_s","grip_thumb_gf","grip_index_gf","base_gf"', '"{t}","{a}","{b}","{c}"'),
+        ("base_gf,grip_index_gf,time_s,grip_thumb_gf", "{c},{b},{t},{a}"),
+        ("time_s , grip_thumb_gf,  grip_index_gf,base_gf,note", "{t}, {a},{b} ,{c},x"),
+    ],
+    ids=["quoted comma", "fully quoted", "any order", "padded names"],
+)
+def test_channels_are_found_by_name_through_a_csv_parser(tmp_path, header, line):
+    # A quoted comma in a name shifted every channel by one (the base read as the index, Sm 30
+    # instead of 40); a fully quoted header was rejected. Truth: the values written per channel
+    # (thumb 100 + k, index 200 + k, base 300 - k), whatever the columns' order.
+    text = header + "\n" + "".join(line.format(t=k / 100, a=100 + k, b=200 + k, c=300 - k) + "\n" for k in range(3))
+    path = tmp_path / "log.csv"
+    path.write_text(text)
+    log = read_log(path)
+    assert log.time_s.tolist() == [0.0, 0.01, 0.02]
+    assert log.grip_thumb_gf.tolist() == [100.0, 101.0, 102.0]
+    assert log.grip_index_gf.tolist() == [200.0, 201.0, 202.0]
+    assert log.base_gf.tolist() == [300.0, 299.0, 298.0]
+
+
+@pytest.mark.parametrize(
+    ("header", "reason"),
+    [
+        ("time_s,grip_thumb_gf,grip_index_gf,base_gf,base_gf", "names base_gf twice (columns 4 and 5)"),
+        ("time_s,time_s,grip_thumb_gf,grip_index_gf,base_gf", "names time_s twice (columns 1 and 2)"),
+        ("time_s,grip_thumb_gf,grip_thumb_N,grip_index_gf,base_gf", "has both grip_thumb_gf and grip_thumb_N"),
+        ('time_s,"grip_thumb_gf,grip_index_gf,base_gf', "header has an unclosed quote"),
+    ],
+)
+def test_an_ambiguous_header_is_refused(tmp_path, header, reason):
+    path = tmp_path / "log.csv"
+    path.write_text(header + "\n0,1,2,3,4\n")
+    with pytest.raises(TrialRejected) as rejected:
+        read_log(path)
+    assert rejected.value.status == "bad_columns" and reason in rejected.value.reason
+
+
+def test_a_log_past_the_size_limit_is_not_read(tmp_path, monkeypatch):
+    import smds_cli.trials.logs as logs
+
+    # LOG is 4,423 bytes (0.00422 MiB), against a limit of 1000 bytes set here.
+    path = tmp_path / "log.csv"
+    path.write_text(LOG)
+    monkeypatch.setattr(logs, "MAX_LOG_BYTES", 1000)
+    with pytest.raises(
+        TrialRejected, match=r"holds 0.00422 MiB, more than the 0.000954 MiB one trial's log may"
+    ) as rejected:
+        read_log(path)
+    assert rejected.value.status == "unreadable"
+
+
+def test_an_impossible_reading_costs_its_row(tmp_path):
+    # 1e300 gf is no reading (beyond +-1e7 gf): its row is dropped and counted, like a non-number.
+    path = tmp_path / "log.csv"
+    path.write_text(LOG.replace("0.50,50.0", "0.50,1e300", 1))
+    log = read_log(path)
+    assert log.dropped_rows == 1 and log.time_s.size == 199 and log.grip_thumb_gf.max() == 199.0

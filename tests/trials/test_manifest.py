@@ -120,3 +120,34 @@ def test_no_hostile_manifest_escapes_the_error_family(tmp_path, rows, with_log):
     except TrialSetError:
         return
     assert set(manifest.problems) <= set(manifest.table.index)
+
+
+def test_a_hash_inside_a_cell_is_text_and_a_line_starting_with_one_a_comment(tmp_path):
+    # Subjects P#1..P#4 all became "P" (the rest of the row a comment), and trial_id g#2 was
+    # rejected as empty; only a line that starts with '#' is a comment. Truth: the cells written.
+    text = "# recorded by hand\n" + HEADER + "".join(f"g#{k},P#{k},300,0.5,1,log{k}.csv\n" for k in range(1, 5))
+    text += "  # a note between rows\n"
+    (tmp_path / "trials.csv").write_text(text)
+    manifest = read_manifest(tmp_path)
+    assert manifest.table["subject"].tolist() == ["P#1", "P#2", "P#3", "P#4"]
+    assert manifest.table["trial_id"].tolist() == ["g#1", "g#2", "g#3", "g#4"] and manifest.problems == {}
+
+
+def test_a_column_named_twice_is_refused(tmp_path):
+    (tmp_path / "trials.csv").write_text(HEADER.strip() + ",cof\na,E1,300,0.5,1,a.csv,0.7\n")
+    with pytest.raises(TrialSetError, match=r"column 'cof' appears twice \(columns 4 and 7\)"):
+        read_manifest(tmp_path)
+
+
+def test_two_rows_naming_one_log_are_the_second_rows_problem(tmp_path):
+    # Spelt the same, through '..', or through a symbolic link: one log is one trial's recording.
+    (tmp_path / "logs").mkdir()
+    (tmp_path / "logs" / "a.csv").write_text("")
+    (tmp_path / "alias.csv").symlink_to(tmp_path / "logs" / "a.csv")
+    rows = "a,E1,300,0.5,1,logs/a.csv\nb,E1,300,0.5,2,logs/a.csv\nc,E1,300,0.5,3,logs/../logs/a.csv\n"
+    manifest = read_manifest(write_set(tmp_path, rows + "d,E1,300,0.5,4,alias.csv\ne,E1,300,0.5,5,logs/e.csv\n"))
+    assert sorted(manifest.problems) == [1, 2, 3]
+    assert manifest.problems[1] == (
+        "row 3, column file: 'logs/a.csv' is the log of row 2 too (one log is one trial's recording)"
+    )
+    assert "is the log of row 2 too" in manifest.problems[3]
