@@ -20,6 +20,7 @@ from smds_cli.trials.logs import read_log
 from smds_cli.trials.manifest import BAD_ROW_STATUS, MANIFEST_COLUMNS, read_manifest
 from smds_cli.trials.optimum import point_optima, subject_figures
 from smds_cli.trials.trial import RESULT_COLUMNS, AnalysisOptions, GripChoice, WeightSource, analyse_log
+from smds_cli.user_tables import first_line
 from smds_cli.workers import default_workers, map_in_order
 
 __all__ = ["AnalysisOptions", "GripChoice", "WeightSource", "Analysis", "analyse_trial_set", "write_analysis"]
@@ -68,11 +69,24 @@ class Analysis:
         return summary.reset_index()
 
 
+FAILED_STATUS = "failed"  # the analysis itself failed on one log: a bug, kept as that trial's rejection
+
+
 def _trial_row(folder: Path, row: dict, options: AnalysisOptions) -> dict:
+    """One trial's results. Its log, whatever is in it, can only cost this trial: a rejection
+    keeps its status and reason, and any other failure (a defect of smds on a log nobody foresaw)
+    becomes the status ``failed`` with what went wrong, never the end of the run."""
     try:
         return analyse_log(read_log(folder / row["file"]), row["weight_gf"], row["cof"], options)
     except TrialRejected as rejected:
         return {"status": rejected.status, "reason": rejected.reason, "warnings": ""}
+    except Exception as error:  # kept as the trial's reason, never swallowed
+        return {
+            "status": FAILED_STATUS,
+            "reason": f"the analysis failed on this log ({type(error).__name__}: {first_line(error)}); "
+            "please report it with the log",
+            "warnings": "",
+        }
 
 
 def _trial_batch(batch: tuple[Path, list[dict], AnalysisOptions]) -> list[dict]:

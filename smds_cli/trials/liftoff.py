@@ -8,7 +8,7 @@ rates all pass), only that the fall is smooth over the last stretch before lift-
 1. Rest level: median of the base over the baseline (the first ``baseline_s``); noise sigma:
    the baseline's :func:`~smds_cli.trials.baseline.noise_sd_gf`.
 2. Spikes: a sample more than ``SPIKE_SD`` sigma (at least ``SPIKE_MIN_GF``) from the median of
-   its five neighbours is replaced by that median and counted (:func:`despiked`).
+   its five neighbours is replaced by that median and counted (:mod:`smds_cli.trials.despiking`).
 3. A first in-air level: a low quantile of the base, half the share of the log a ``hold_s``
    plateau takes, so that it lies inside any plateau that long, wherever it is.
 4. Lift-off sample: the first sample after the baseline at or below in-air + ``BAND_SD`` sigma
@@ -40,9 +40,9 @@ is that estimate from the fit's own covariance.
 Error budget (measured on analytic traces, README "The lift-off detector and its precision"):
 without noise, lift-off within 0.02 ms at 500 Hz to 2 kHz for every shape family; with 0.5 gf of
 noise at 1 kHz, a median error of 0.12-0.18 ms and at most 1-3.6 ms. A channel read at lift-off
-(:func:`value_at`) comes from a quadratic centred on the instant, so the grip force's error is
-its own fit's plus the timing error times its rate; as the grip rises 1 / (2 mu) times faster
-than the load (eq. 3), slippery surfaces cost precision.
+(:func:`~smds_cli.trials.local_fit.value_at`) comes from a quadratic centred on the instant, so
+the grip force's error is its own fit's plus the timing error times its rate; as the grip rises
+1 / (2 mu) times faster than the load (eq. 3), slippery surfaces cost precision.
 """
 
 from __future__ import annotations
@@ -54,9 +54,10 @@ import numpy as np
 
 from smds_cli.errors import TrialRejected
 from smds_cli.trials.baseline import MIN_BASELINE_SAMPLES, baseline_samples, median, noise_sd_gf
+from smds_cli.trials.despiking import despiked
+from smds_cli.trials.local_fit import polynomial_fit
+from smds_cli.trials.sampling import covers, looks_like_milliseconds, median_period_s, window_end, window_ends
 
-SPIKE_SD = 8.0
-SPIKE_MIN_GF = 5.0
 BAND_SD = 5.0
 BAND_SPREAD = 2.0
 DWELL_S = 0.01
@@ -74,6 +75,7 @@ PILOT_SHARE = 0.8
 FIT_ROUNDS = 4
 MIN_DROP_SD = 10.0
 MIN_DROP_GF = 5.0
+MIN_FALL_SAMPLES = 3
 
 
 @dataclass(frozen=True)
@@ -91,6 +93,8 @@ class Liftoff:
     noise_gf: float
     spikes: int
     fit_duration_s: float
+    hold_start: int = 0  # the in-air hold the level is the median of: samples [hold_start, hold_stop)
+    hold_stop: int = 0
 
     @property
     def weight_measured_gf(self) -> float:
@@ -98,84 +102,47 @@ class Liftoff:
         return self.rest_level_gf - self.air_level_gf
 
 
-def running_median5(values: np.ndarray) -> np.ndarray:
-    """The median of each sample and its four nearest neighbours along the last axis (edges
-    repeated), by a min/max network: med3(e, max(min(a, b), min(c, d)), min(max(a, b), max(c, d)))."""
-    first, last = values[..., :1], values[..., -1:]
-    padded = np.concatenate((first, first, values, last, last), axis=-1)
-    size = padded.shape[-1]
-    a, b, c, d, e = (padded[..., k : size - 4 + k] for k in range(5))
-    low = np.maximum(np.minimum(a, b), np.minimum(c, d))
-    high = np.minimum(np.maximum(a, b), np.maximum(c, d))
-    return np.maximum(np.minimum(e, low), np.minimum(np.maximum(e, low), high))
-
-
-def despiked(values: np.ndarray, noise_gf) -> tuple[np.ndarray, np.ndarray | int]:
-    """The samples with spikes and dropouts (more than ``SPIKE_SD`` noise SDs, at least
-    ``SPIKE_MIN_GF``, from their running median) replaced by that median, and how many were;
-    rows of a 2-D array each with their own noise.
-
-    A sample that far from its running median is that far from three of its four neighbours,
-    so from one next to it: without such a step anywhere, there is no spike to look for. The
-    window repeats the first and last values, so those two samples are never spikes."""
-    limit = np.maximum(SPIKE_SD * np.asarray(noise_gf, dtype=float), SPIKE_MIN_GF)
-    limit = limit[..., None] if values.ndim > 1 else limit
-    if not (np.abs(np.diff(values, axis=-1)) > limit).any():
-        return values, (np.zeros(values.shape[0], dtype=int) if values.ndim > 1 else 0)
-    median = running_median5(values)
-    spikes = np.abs(values - median) > limit
-    counts = spikes.sum(axis=-1)
-    cleaned = np.where(spikes, median, values) if counts.any() else values
-    return cleaned, (counts if values.ndim > 1 else int(counts))
-
-
 DWELL_LOOKS = 16  # runs too short to count that are skipped one by one before a scan of the rest
 
 
-def _dwelling(in_band: np.ndarray, dwell: int, start: int) -> int:
-    """The first index from ``start`` that begins a run of ``dwell`` samples in the band (-1 if none).
+def _dwelling(in_band: np.ndarray, dwell, start: int) -> int:
+    """The first index from ``start`` that begins a run in the band long enough to dwell (-1 if none).
 
-    Run by run (argmax stops at the first True), so a trace that enters the band and stays costs
-    a few short looks instead of a pass over the whole log; a band the trace flickers in and out
-    of is scanned at once after ``DWELL_LOOKS`` runs."""
+    ``dwell``: the samples a run needs (a whole number), or for every sample the end (exclusive)
+    of the run that must begin there (an array: the dwell counted in seconds on the time column,
+    :func:`dwell_stops`). Run by run (argmax stops at the first True), so a trace that enters the
+    band and stays costs a few short looks instead of a pass over the whole log; a band the trace
+    flickers in and out of is scanned at once after ``DWELL_LOOKS`` runs. The stops never fall, so
+    a run too short from its first sample is too short from any later one."""
+    stops = None if np.ndim(dwell) == 0 else np.asarray(dwell)
     position = start
     for _ in range(DWELL_LOOKS):
         rest = in_band[position:]
         first = int(np.argmax(rest)) if rest.size else 0
         if not (rest.size and rest[first]):
             return -1
-        run = rest[first : first + dwell]
-        if run.size < dwell:
+        at = position + first
+        stop = at + int(dwell) if stops is None else int(stops[at])
+        if stop > in_band.size:
             return -1
+        run = in_band[at:stop]
         if run.all():
-            return position + first
-        position += first + int(np.argmin(run))  # every start before this sample's is cut short by it
+            return at
+        position = at + int(np.argmin(run))  # every start before this sample's is cut short by it
     counts = np.concatenate(([0], np.cumsum(in_band[position:])))
-    full = counts[dwell:] - counts[:-dwell] == dwell
+    index = np.arange(position, in_band.size)
+    stop = index + int(dwell) if stops is None else stops[position:]
+    inside = stop <= in_band.size
+    full = np.zeros(index.size, dtype=bool)
+    full[inside] = counts[stop[inside] - position] - counts[index[inside] - position] == stop[inside] - index[inside]
     first = int(np.argmax(full)) if full.size else 0
     return first + position if full.size and full[first] else -1
 
 
-_DOWN_POWERS = tuple(-np.arange(degree + 1.0) for degree in range(6))
-
-
-def polynomial_fit(
-    time_s: np.ndarray, values: np.ndarray, centre_s: float, degree: int
-) -> tuple[np.ndarray, np.ndarray]:
-    """Least-squares polynomial (degree 5 at most) in x = t - centre: the coefficients, lowest
-    first (one column per channel if ``values`` has columns), and their covariance per unit
-    noise variance (x scaled to [-1, 1] to solve)."""
-    x = time_s - centre_s
-    scale = max(abs(float(x[0])), abs(float(x[-1])), 1e-12)  # times increase: the ends are the extremes
-    scaled = x / scale
-    powers = np.empty((degree + 1, x.size))
-    powers[0] = 1.0
-    for k in range(1, degree + 1):
-        np.multiply(powers[k - 1], scaled, out=powers[k])
-    gram_inverse = np.linalg.inv(powers @ powers.T)
-    unscale = scale ** _DOWN_POWERS[degree]
-    coefficients = (gram_inverse @ (powers @ values)) * (unscale if values.ndim == 1 else unscale[:, None])
-    return coefficients, gram_inverse * np.multiply.outer(unscale, unscale)
+def dwell_stops(time_s: np.ndarray, period_s: float) -> np.ndarray:
+    """For every sample, the end (exclusive) of a dwell that begins there: the samples within
+    ``DWELL_S`` of it, and at least ``MIN_DWELL_SAMPLES``."""
+    return np.maximum(window_ends(time_s, DWELL_S, period_s), np.arange(time_s.size) + MIN_DWELL_SAMPLES)
 
 
 def _fitter(time_s: np.ndarray, base: np.ndarray):
@@ -233,20 +200,20 @@ _SHAPE_ERROR = np.array([[1 / 12, 1 / 20, 1 / 60], [0.0, 1 / 120, 1 / 210], [0.0
 _NOISE_ERROR = np.array([[4.0], [9.0], [16.0]])
 
 
-def _fit_choice(fit, base, stop, air, drop, noise, rate_hz) -> tuple[int, int]:
+def _fit_choice(fit, time_s, base, stop, air, drop, noise) -> tuple[int, int]:
     """Step 6's window: the degree (1 to 3) and sample count whose predicted error is least.
 
     A quartic over up to ``MAX_FIT_S`` before the crossing (below ``PILOT_SHARE`` of the drop)
     estimates the fall's derivatives d2, d3, d4 there, each counted only as far as its square
     exceeds ``SIGNIFICANT_SD`` squared times its variance (noise alone must not shorten a straight
     fall's window), times ``BIAS_SAFETY``. A least-squares polynomial through n samples spanning
-    h = n / rate errs at its end by the noise, k sigma / sqrt(n) (k = 2, 3, 4 for degrees 1, 2,
-    3), plus the shape it cannot follow: |d2| h^2 / 12 + |d3| h^3 / 20 + |d4| h^4 / 60 for a line,
-    |d3| h^3 / 120 + |d4| h^4 / 210 for a quadratic, |d4| h^4 / 1680 for a cubic (the end-point
-    errors of such fits to h^k, times k!). The lowest degree within ``PARSIMONY`` of the least
-    predicted error wins, at its best window.
+    h = n dt (dt the mean step over that stretch) errs at its end by the noise, k sigma / sqrt(n)
+    (k = 2, 3, 4 for degrees 1, 2, 3), plus the shape it cannot follow: |d2| h^2 / 12 + |d3| h^3 / 20
+    + |d4| h^4 / 60 for a line, |d3| h^3 / 120 + |d4| h^4 / 210 for a quadratic, |d4| h^4 / 1680
+    for a cubic (the end-point errors of such fits to h^k, times k!). The lowest degree within
+    ``PARSIMONY`` of the least predicted error wins, at its best window.
     """
-    start = max(0, stop - int(round(MAX_FIT_S * rate_hz)))
+    start = int(np.searchsorted(time_s, time_s[stop - 1] - MAX_FIT_S, side="left"))
     start += int(np.argmax(base[start:stop] <= air + PILOT_SHARE * drop))
     counts = _window_counts(max(MIN_FIT_SAMPLES, stop - start))
     if stop - start < 12:  # too few samples to estimate the shape: the shortest line
@@ -254,7 +221,7 @@ def _fit_choice(fit, base, stop, air, drop, noise, rate_hz) -> tuple[int, int]:
     coefficients, covariance = fit(start, stop, 4)
     squared = coefficients[2:5] ** 2 - (SIGNIFICANT_SD * noise) ** 2 * covariance.diagonal()[2:5]
     derivatives = np.sqrt(np.maximum(squared, 0.0)) * _DERIVATIVE_SCALE  # |d2|, |d3|, |d4|
-    h = counts / rate_hz
+    h = counts * (float(time_s[stop - 1] - time_s[start]) / (stop - 1 - start))
     shape_error = _SHAPE_ERROR @ (derivatives[:, None] * h**_H_POWERS)
     predicted = _NOISE_ERROR * (noise**2 / counts) + shape_error**2  # rows: degrees 1, 2, 3
     least = predicted.min(axis=1)
@@ -293,10 +260,10 @@ def _checked_count(fit, stop, count, degree, noise) -> int:
     return count
 
 
-def _local_fit(time_s, base, entry, air, drop, noise, rate_hz) -> tuple[float, float, int, int]:
+def _local_fit(time_s, base, entry, air, drop, noise) -> tuple[float, float, int, int]:
     """Step 6: the crossing time, its error, and the fit's samples [start, stop)."""
     guess, fit = float(time_s[entry]), _fitter(time_s, base)
-    degree, count = _fit_choice(fit, base, max(entry, MIN_FIT_SAMPLES), air, drop, noise, rate_hz)
+    degree, count = _fit_choice(fit, time_s, base, max(entry, MIN_FIT_SAMPLES), air, drop, noise)
     count = _checked_count(fit, max(entry, MIN_FIT_SAMPLES), count, degree, noise)
     for _ in range(FIT_ROUNDS):
         stop = max(int(np.searchsorted(time_s, guess, side="left")), count)
@@ -308,22 +275,33 @@ def _local_fit(time_s, base, entry, air, drop, noise, rate_hz) -> tuple[float, f
     return guess, error_gf / abs(slope), start, stop
 
 
-def _first_air_level(base: np.ndarray, after: int, plateau: int) -> float:
-    """Step 3: a low quantile of the base after the baseline, inside any plateau ``plateau`` long."""
+def _first_air_level(time_s: np.ndarray, base: np.ndarray, after: int, hold_s: float, period_s: float) -> float:
+    """Step 3: a low quantile of the base after the baseline, inside any stretch of ``hold_s``
+    (half the samples the sparsest such stretch holds, counted on the time column)."""
     rest = base[after:]
-    rank = min(rest.size - 1, int(0.5 * plateau))
+    ends = window_ends(time_s, hold_s, period_s, after)
+    inside = ends < time_s.size
+    fewest = int(np.min(ends[inside] - np.arange(after, time_s.size)[inside])) if inside.any() else rest.size
+    rank = min(rest.size - 1, int(0.5 * fewest))
     return float(np.partition(rest, rank)[rank])
 
 
-def _plateau(time_s, base, first_air, noise, dwell, plateau, after, hold_s) -> tuple[int, float, float]:
-    """Steps 4-5: the lift-off sample, the in-air level and the band: ``BAND_SD`` times the larger
-    of the baseline's and the plateau's noise, and at least ``BAND_SPREAD`` times the deviation
-    from the level that ``PLATEAU_SHARE`` of the plateau stays within (noise estimates from a few
-    samples, or quantised readings, can fall short of what the plateau does)."""
-    entry = _dwelling(base <= first_air + BAND_SD * noise, dwell, after)
-    if entry < 0 or entry + plateau > base.size:
+def _held_samples(time_s, entry: int, hold_s: float, period_s: float, stops: np.ndarray) -> int:
+    """The end (exclusive) of the in-air hold from ``entry``: ``hold_s`` on the time column (and
+    at least a dwell); ``no_liftoff`` if the log ends before it."""
+    if entry < 0 or not covers(time_s, entry, hold_s, period_s) or stops[entry] > time_s.size:
         raise TrialRejected("no_liftoff", f"the base does not stay at its lowest level for {hold_s:g} s")
-    held = base[entry : entry + plateau]
+    return max(window_end(time_s, entry, hold_s, period_s), int(stops[entry]))
+
+
+def _plateau(time_s, base, first_air, noise, stops, after, hold_s, period_s) -> tuple[int, float, float, slice]:
+    """Steps 4-5: the lift-off sample, the in-air level, the band (``BAND_SD`` times the larger of
+    the baseline's and the plateau's noise, and at least ``BAND_SPREAD`` times the deviation from
+    the level that ``PLATEAU_SHARE`` of the plateau stays within: noise estimates from a few
+    samples, or quantised readings, can fall short of what the plateau does) and the hold's samples."""
+    entry = _dwelling(base <= first_air + BAND_SD * noise, stops, after)
+    hold = slice(entry, _held_samples(time_s, entry, hold_s, period_s, stops))
+    held = base[hold]
     air = median(held)
     spread = np.abs(held - air)
     rank = min(spread.size - 1, int(PLATEAU_SHARE * spread.size))
@@ -335,7 +313,44 @@ def _plateau(time_s, base, first_air, noise, dwell, plateau, after, hold_s) -> t
             f"the base does not settle after {time_s[entry]:.3f} s: only {share:.0%} of the next "
             f"{hold_s:g} s lie within {band:.2g} gf of its level {air:.1f} gf (no hold)",
         )
-    return max(_dwelling(base <= air + band, dwell, after), 1), air, band
+    return max(_dwelling(base <= air + band, stops, after), 1), air, band, hold
+
+
+def _check_fall_sampled(time_s, base, entry: int, rest: float, air: float, band: float) -> None:
+    """A lift-off needs the fall itself: at least ``MIN_FALL_SAMPLES`` samples between the rest
+    and in-air bands after the base last read its rest level, or it jumped into the air between
+    samples and the lift-off cannot be timed."""
+    at_rest = np.flatnonzero(base[:entry] >= rest - band)
+    last_rest = int(at_rest[-1]) if at_rest.size else 0
+    between = base[last_rest + 1 : entry]
+    falling = np.count_nonzero((between > air + band) & (between < rest - band))
+    if falling < MIN_FALL_SAMPLES:
+        raise TrialRejected(
+            "no_liftoff",
+            f"the base falls from rest ({rest:.1f} gf) to its in-air level ({air:.1f} gf) with only {falling} "
+            f"sample(s) between, after {time_s[last_rest]:.4g} s: the loading phase is not sampled, so the "
+            "lift-off cannot be timed (a rate too low for the load's rise, or a gap)",
+        )
+
+
+def _baseline_problem(time_s: np.ndarray, after: int, baseline_s: float, hold_s: float) -> str:
+    """Why the log cannot hold a baseline and a hold, or ''; a time column in milliseconds is named."""
+    duration = float(time_s[-1] - time_s[0])
+    if after >= MIN_BASELINE_SAMPLES and duration >= baseline_s + hold_s:
+        return ""
+    period = median_period_s(time_s)
+    if after < MIN_BASELINE_SAMPLES and np.isfinite(period) and period > baseline_s / MIN_BASELINE_SAMPLES:
+        problem = (
+            f"the first {baseline_s:g} s hold {after} sample(s), fewer than the {MIN_BASELINE_SAMPLES} a "
+            f"baseline needs: time_s steps by {period:.4g} s ({1.0 / period:.3g} Hz)"
+        )
+        if looks_like_milliseconds(period):
+            problem += (
+                f"; it looks like milliseconds (steps of {period:.4g} ms would be {1000.0 / period:.4g} Hz, "
+                f"the log {duration / 1000.0:.3g} s long): give time_s in seconds"
+            )
+        return problem
+    return f"the log lasts {duration:.3g} s: too short for a {baseline_s:g} s baseline and a {hold_s:g} s hold"
 
 
 def detect_liftoff(
@@ -348,45 +363,28 @@ def detect_liftoff(
 ) -> Liftoff:
     """Find the lift-off (steps 1-6 of the module's docstring); raises TrialRejected if none.
     ``despiked_already``: step 2 was done by the caller (who then counts the spikes);
-    ``noise_gf``: the baseline's noise, if the caller has it already."""
-    duration = time_s[-1] - time_s[0]
+    ``noise_gf``: the baseline's noise, if the caller has it already. Times must increase."""
     after = baseline_samples(time_s, baseline_s)  # the baseline: the first samples
-    if duration < baseline_s + hold_s or after < MIN_BASELINE_SAMPLES:
-        raise TrialRejected(
-            "no_baseline",
-            f"the log lasts {duration:.3g} s: too short for a {baseline_s:g} s baseline and a {hold_s:g} s hold",
-        )
+    problem = _baseline_problem(time_s, after, baseline_s, hold_s)
+    if problem:
+        raise TrialRejected("no_baseline", problem)
     rest = median(base_gf[:after])
     noise = noise_sd_gf(base_gf[:after]) if noise_gf is None else noise_gf
     base, spikes = (base_gf, 0) if despiked_already else despiked(base_gf, noise)
-    dt = duration / (time_s.size - 1)
-    dwell = max(MIN_DWELL_SAMPLES, int(np.ceil(DWELL_S / dt)))
-    plateau = max(dwell, int(round(hold_s / dt)))
-    first_air = _first_air_level(base, after, plateau)
+    period = median_period_s(time_s)
+    stops = dwell_stops(time_s, period)
+    first_air = _first_air_level(time_s, base, after, hold_s, period)
     if rest - first_air <= max(MIN_DROP_SD * noise, MIN_DROP_GF):
         raise TrialRejected(
             "no_liftoff",
             f"the base never falls to an in-air level: it reads {rest:.1f} gf at rest and never "
             f"below {first_air:.1f} gf for {hold_s:g} s",
         )
-    entry, air, band = _plateau(time_s, base, first_air, noise, dwell, plateau, after, hold_s)
-    left = _dwelling(base > air + band, dwell, entry)
+    entry, air, band, hold = _plateau(time_s, base, first_air, noise, stops, after, hold_s, period)
+    _check_fall_sampled(time_s, base, entry, rest, air, band)
+    left = _dwelling(base > air + band, stops, entry)
     plateau_stop = left if left > 0 else base.size
     noise = band / BAND_SD
-    time, error, start, stop = _local_fit(time_s, base, entry, air, rest - air, noise, 1.0 / dt)
+    time, error, start, stop = _local_fit(time_s, base, entry, air, rest - air, noise)
     span_s = float(time_s[stop - 1] - time_s[start])
-    return Liftoff(time, error, start, stop, plateau_stop, rest, air, noise, spikes, span_s)
-
-
-def value_at(time_s: np.ndarray, values, at_s: float, half_width_s: float) -> tuple:
-    """A channel's value at ``at_s`` from a quadratic through the samples within ``half_width_s``
-    of it (at least two on each side): the value, its rate (per s) and the value's error per
-    unit noise. ``values`` may hold several channels (rows, or a list of arrays): then value and
-    rate are arrays."""
-    lo = int(np.searchsorted(time_s, at_s - half_width_s, side="left"))
-    hi = int(np.searchsorted(time_s, at_s + half_width_s, side="right"))
-    middle = int(np.searchsorted(time_s, at_s))
-    lo, hi = max(0, min(lo, middle - 2)), min(time_s.size, max(hi, middle + 2))
-    window = np.array([row[lo:hi] for row in values]) if isinstance(values, (list, tuple)) else values[..., lo:hi]
-    coefficients, covariance = polynomial_fit(time_s[lo:hi], window.T, at_s, 2)
-    return coefficients[0], coefficients[1], float(np.sqrt(max(covariance[0, 0], 0.0)))
+    return Liftoff(time, error, start, stop, plateau_stop, rest, air, noise, spikes, span_s, hold.start, hold.stop)

@@ -16,11 +16,14 @@ import numpy as np
 
 from smds_cli.errors import TrialRejected, TrialSetError, check_settings
 from smds_cli.trials.baseline import MIN_BASELINE_SAMPLES, baseline_samples, is_quiet, median, noise_sd_gf
+from smds_cli.trials.despiking import despiked
 from smds_cli.trials.events import TIMING_COLUMNS, Forces, timing_events
-from smds_cli.trials.liftoff import Liftoff, despiked, detect_liftoff, value_at
-from smds_cli.trials.logs import TrialLog
+from smds_cli.trials.liftoff import Liftoff, detect_liftoff
+from smds_cli.trials.local_fit import read_window, value_at
+from smds_cli.trials.logs import TrialLog, usable_log
 from smds_cli.trials.margins import safety_margin_gf, safety_margin_pct, slip_grip_force_gf
 from smds_cli.trials.optimum import OptimumOptions
+from smds_cli.trials.sampling import Gap, gaps, is_uneven, on_uniform_grid, overlapping
 
 GripChoice = Literal["thumb", "index", "mean", "min"]
 WeightSource = Literal["nominal", "measured"]
@@ -89,15 +92,6 @@ class TrialMeasures:
     hold_window_s: tuple[float, float] = (float("nan"), float("nan"))
 
 
-def _in_double(log: TrialLog) -> TrialLog:
-    """The log in float64 (another reader may return float32 or integers, which the in-place
-    taring and the fits would otherwise carry through)."""
-    arrays = (log.time_s, log.grip_thumb_gf, log.grip_index_gf, log.base_gf)
-    if all(a.dtype == np.float64 for a in arrays):
-        return log
-    return TrialLog(*(np.asarray(a, dtype=float) for a in arrays), log.dropped_rows)
-
-
 def _channel_noise(channels: np.ndarray, baseline: int, baseline_s: float) -> dict[str, float]:
     """Each channel's noise over the baseline (its first ``baseline`` samples), which must be
     quiet on every channel (thumb, index, base: the rows of ``channels``)."""
@@ -137,17 +131,18 @@ def _weight_check(measured: float, error_gf: float, weight_gf: float, tolerance:
         )
 
 
-def _saturation(log: TrialLog, read_until_s: float, limit_gf: float, warnings: list[str]) -> str:
-    """Why the margin is unknown: a grip cell at or above its limit up to lift-off, or among the
-    samples F_nm is read from (to ``read_until_s``), '' if none; within 3 % of it is warned of."""
-    read = int(np.searchsorted(log.time_s, read_until_s, side="right"))  # time increases: a prefix
-    for name, channel in (("thumb", log.grip_thumb_gf), ("index", log.grip_index_gf)):
-        highest = float(channel[:read].max()) if read else -np.inf
+def _saturation(time_s: np.ndarray, grips: np.ndarray, tares: np.ndarray, read: int, limit_gf: float, warnings) -> str:
+    """Why the margin is unknown: a grip cell (thumb, index: the rows of ``grips``, tared and
+    despiked, so a one-sample glitch is no saturation) reading at or above its limit up to lift-off
+    or among the samples F_nm is read from (the first ``read``), '' if none; within 3 % of it is
+    warned of. A cell's reading is its tared value plus its tare."""
+    for name, channel, tare in zip(("thumb", "index"), grips, tares):
+        highest = float(channel[:read].max()) + tare if read else -np.inf
         if highest >= limit_gf:
-            over = int(np.argmax(channel[:read] >= limit_gf))
+            over = int(np.argmax(channel[:read] + tare >= limit_gf))
             return (
-                f"the {name} cell read {channel[over]:.0f} gf at {log.time_s[over]:.3f} s, at or above "
-                f"its limit of {limit_gf:g} gf by lift-off (among the samples F_nm is read from): the margin is unknown"
+                f"the {name} cell read {channel[over] + tare:.0f} gf at {time_s[over]:.3f} s, at or above its "
+                f"limit of {limit_gf:g} gf by lift-off (among the samples F_nm is read from): the margin is unknown"
             )
         if highest >= NEAR_LIMIT_SHARE * limit_gf:
             warnings.append(
@@ -156,17 +151,17 @@ def _saturation(log: TrialLog, read_until_s: float, limit_gf: float, warnings: l
     return ""
 
 
-def _clean_channels(channels: np.ndarray, baseline: int, noise: dict, warnings: list[str]) -> np.ndarray:
-    """Thumb, index and base with the grips tared by their baseline medians (in place: the
-    rows are the caller's copy), all three despiked (:func:`~smds_cli.trials.liftoff.despiked`,
-    one pass), each replacement warned of."""
-    if baseline:  # none: detect_liftoff rejects the trial
-        channels[:2] -= median(channels[:2, :baseline])[:, None]
+def _clean_channels(channels: np.ndarray, baseline: int, noise: dict, warnings: list[str]) -> tuple:
+    """Thumb, index and base despiked (:func:`~smds_cli.trials.despiking.despiked`, one pass, each
+    replacement warned of), then the grips tared by their baseline medians (in place: the rows
+    are the caller's copy); and the two tares (gf)."""
     clean, spikes = despiked(channels, [noise["thumb"], noise["index"], noise["base"]])
     for name, count in zip(("thumb cell", "index cell", "base"), spikes):
         if count:
             warnings.append(f"spikes: {count} sample(s) of the {name} replaced by their neighbours' median")
-    return clean
+    tares = median(clean[:2, :baseline]) if baseline else np.zeros(2)  # none: detect_liftoff rejects the trial
+    clean[:2] -= tares[:, None]
+    return clean, tares
 
 
 def _tared_forces(
@@ -182,19 +177,18 @@ def _tared_forces(
     return Forces(log.time_s, thumb, index, grip_gf, load, baseline, liftoff.time_s, liftoff.plateau_stop, grip, noise)
 
 
-def _hold_grip(
-    log: TrialLog, forces: Forces, hold_s: float, limit_gf: float, warnings: list[str]
-) -> tuple[float, tuple[float, float]]:
+def _hold_grip(forces: Forces, tares: np.ndarray, hold_s: float, limit_gf: float, warnings) -> tuple[float, tuple]:
     """Mean grip over the static hold: the last ``hold_s`` of the in-air plateau, ending
-    ``HOLD_END_GAP_S`` before a put-down (NaN, warned of, if a grip cell saturates in it), and
-    the hold's start and end (s)."""
+    ``HOLD_END_GAP_S`` before a put-down (NaN, warned of, if a grip cell saturates in it: its
+    despiked reading, the tared grip plus its tare), and the hold's start and end (s)."""
     time_s, stop = forces.time_s, forces.plateau_stop
     end = float(time_s[stop - 1]) - (HOLD_END_GAP_S if stop < time_s.size else 0.0)
     start = max(forces.liftoff_s, end - hold_s)
     window = slice(int(np.searchsorted(time_s, start, side="left")), int(np.searchsorted(time_s, end, side="right")))
     if window.start >= window.stop:
         return float("nan"), (float("nan"), float("nan"))
-    if max(log.grip_thumb_gf[window].max(), log.grip_index_gf[window].max()) >= limit_gf:
+    highest = max(float(forces.thumb_gf[window].max()) + tares[0], float(forces.index_gf[window].max()) + tares[1])
+    if highest >= limit_gf:
         warnings.append("hold: a grip cell reached its limit during the hold, so the hold figures are unknown")
         return float("nan"), (start, end)
     return float(np.mean(forces.grip_gf[window])), (start, end)
@@ -221,13 +215,53 @@ def _grip_at_liftoff(forces: Forces, liftoff: Liftoff, noise: dict, grip: GripCh
         "fn_index_gf": float(index),
         "fn_liftoff_gf": float(chosen[0]),
         "fn_error_gf": float(chosen[1]),
-        "read_until_s": liftoff.time_s + half_width + 2.0 * (forces.time_s[1] - forces.time_s[0]),
+        "window": read_window(forces.time_s, liftoff.time_s, half_width),
     }
 
 
-def _plausibility(margin: float, error: float, grip: float, slip: float, resolution: float) -> tuple[str, str]:
-    """``implausible`` for a margin below zero beyond its error: at a real lift-off the grip is
-    at least the slip force (eq. 3), or the object slips out of the fingers."""
+def _gap_rejection(found: list[Gap], time_s: np.ndarray, liftoff: Liftoff, read: tuple[int, int]) -> list[Gap]:
+    """A gap across the lift-off (its fit and the samples the grips are read from) or the in-air
+    hold after it (where the in-air level, and the lift itself, are shown) rejects the trial
+    (``gap``): what the cells did in it is unknown. Returns the gaps elsewhere, to be warned of."""
+    reading = (float(time_s[min(liftoff.fit_start, read[0])]), float(time_s[max(liftoff.fit_stop, read[1]) - 1]))
+    hold = (float(time_s[liftoff.hold_start]), float(time_s[liftoff.hold_stop - 1]))
+    for where, (start, end) in (("the lift-off (its fit and the grips' reading)", reading), ("the in-air hold", hold)):
+        across = overlapping(found, start, end)
+        if across:
+            raise TrialRejected(
+                "gap",
+                f"time_s has a gap across {where}, {start:.4g}-{end:.4g} s: {across[0].describe()}; what "
+                "the cells did in it is unknown, so the margin cannot be read",
+            )
+    return [gap for gap in found if gap.end_s <= reading[0] or gap.start_s >= hold[1]]
+
+
+def _gap_warning(elsewhere: list[Gap]) -> str:
+    """The warning for gaps away from the lift-off and its hold ('' if none)."""
+    if not elsewhere:
+        return ""
+    return (
+        f"gap: {len(elsewhere)} gap(s) in time_s away from the lift-off and its hold, the first "
+        f"{elsewhere[0].describe()} (events near a gap are read across it)"
+    )
+
+
+def _liftoff(log: TrialLog, clean: np.ndarray, options: AnalysisOptions, noise: dict, found: list[Gap]) -> Liftoff:
+    """:func:`detect_liftoff` on the despiked base; a rejection names the log's gaps, if any."""
+    try:
+        return detect_liftoff(log.time_s, clean[2], options.baseline_s, options.hold_s, True, noise["base"])
+    except TrialRejected as rejected:
+        if not found:
+            raise
+        raise TrialRejected(
+            rejected.status, f"{rejected.reason} (time_s has {len(found)} gap(s), the first {found[0].describe()})"
+        ) from None
+
+
+def plausibility(margin: float, error: float, grip: float, slip: float, resolution: float) -> tuple[str, str]:
+    """``implausible`` (and why) for a margin below zero by more than ``IMPLAUSIBLE_SD`` times its
+    ``error`` plus the ``resolution``, else ``ok``: at a real lift-off the grip is at least the slip
+    force (eq. 3), or the object slips out of the fingers."""
     if margin >= -(IMPLAUSIBLE_SD * error + resolution):
         return "ok", ""
     return "implausible", (
@@ -250,36 +284,37 @@ def measure_trial(
        error; a margin below zero beyond that error is ``implausible``.
     5. The events (contacts, load start, phases, peak rates), F_nm / W and the static hold.
     """
-    log = _in_double(log)
+    log = usable_log(log)
     baseline = baseline_samples(log.time_s, options.baseline_s)
     channels = np.vstack([log.grip_thumb_gf, log.grip_index_gf, log.base_gf])
     noise = _channel_noise(channels, baseline, options.baseline_s)
     warnings = [f"dropped rows: {log.dropped_rows} unreadable row(s) dropped"] if log.dropped_rows else []
-    clean = _clean_channels(channels, baseline, noise, warnings)
-    liftoff = detect_liftoff(log.time_s, clean[2], options.baseline_s, options.hold_s, True, noise["base"])
+    found = gaps(log.time_s)
+    clean, tares = _clean_channels(channels, baseline, noise, warnings)
+    liftoff = _liftoff(log, clean, options, noise, found)
     measured = liftoff.weight_measured_gf
-    held = options.hold_s * (log.time_s.size - 1) / float(log.time_s[-1] - log.time_s[0])
-    error_gf = _level_error_gf(liftoff.noise_gf, baseline, held)
+    error_gf = _level_error_gf(liftoff.noise_gf, baseline, liftoff.hold_stop - liftoff.hold_start)
     _weight_check(measured, error_gf, weight_gf, options.weight_tolerance, warnings)
     forces = _tared_forces(log, clean, baseline, liftoff, options.grip, noise)
     grip = _grip_at_liftoff(forces, liftoff, noise, options.grip)
+    warnings.append(_gap_warning(_gap_rejection(found, log.time_s, liftoff, grip["window"])))
     weight = weight_gf if options.weight_source == "nominal" else measured
     slip = float(slip_grip_force_gf(weight, cof))
     values = {"liftoff_s": liftoff.time_s, "liftoff_error_s": liftoff.time_error_s, "weight_measured_gf": measured}
     values.update({k: grip[k] for k in ("fn_thumb_gf", "fn_index_gf")})
-    saturation = _saturation(log, grip["read_until_s"], options.limit_gf, warnings)
+    saturation = _saturation(log.time_s, clean[:2], tares, grip["window"][1], options.limit_gf, warnings)
     if saturation:
         status, reason = "saturated", saturation
         values.update(fn_liftoff_gf=np.nan, sm_gf=np.nan, sm_error_gf=np.nan, sm_pct=np.nan)
     else:
         margin = float(safety_margin_gf(grip["fn_liftoff_gf"], weight, cof))
-        status, reason = _plausibility(margin, grip["fn_error_gf"], grip["fn_liftoff_gf"], slip, options.resolution_gf)
+        status, reason = plausibility(margin, grip["fn_error_gf"], grip["fn_liftoff_gf"], slip, options.resolution_gf)
         values.update(fn_liftoff_gf=grip["fn_liftoff_gf"], sm_gf=margin, sm_error_gf=grip["fn_error_gf"])
         values["sm_pct"] = float(safety_margin_pct(margin, weight, cof))
-    values.update(timing_events(forces))
-    hold, hold_window_s = _hold_grip(log, forces, options.hold_s, options.limit_gf, warnings)
+    values.update(timing_events(on_uniform_grid(forces) if is_uneven(log.time_s) else forces))
+    hold, hold_window_s = _hold_grip(forces, tares, options.hold_s, options.limit_gf, warnings)
     values.update(grip_load_ratio=values["fn_liftoff_gf"] / measured, hold_grip_gf=hold, hold_sm_gf=hold - slip)
-    values.update(status=status, reason=reason, warnings="; ".join(warnings))
+    values.update(status=status, reason=reason, warnings="; ".join(w for w in warnings if w))
     return TrialMeasures(values, liftoff, forces, slip, hold_window_s)
 
 

@@ -167,3 +167,29 @@ def test_warnings_are_summarised_by_kind(tmp_path):
     row = summary[summary["kind"] == "weight"].iloc[0]
     assert row["trials"] == 3 and row["first"] == point["trial_id"].iloc[0]
     assert row["example"].startswith("weight: the base measured 300")
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_a_failure_on_one_log_costs_only_that_trial(tmp_path, monkeypatch, jobs):
+    # An IndexError in events.py and a ValueError in liftoff.py (logs with time gaps) ended whole
+    # runs. Whatever goes wrong on one log is that trial's `failed`, with what went wrong; the
+    # others are analysed, in worker processes too.
+    import smds_cli.trials.analysis as analysis
+
+    folder, point = demo_subset(tmp_path, count=6)
+    broken_base = analysis.read_log(folder / point["file"].iloc[2]).base_gf
+    real = analysis.analyse_log
+
+    def fails_on_one(log, weight_gf, cof, options):
+        if np.array_equal(log.base_gf, broken_base):
+            raise IndexError("index 0 is out of bounds for axis 0 with size 0")
+        return real(log, weight_gf, cof, options)
+
+    monkeypatch.setattr(analysis, "analyse_log", fails_on_one)
+    monkeypatch.setattr(analysis, "PARALLEL_BATCH", 2)
+    trials = analyse_trial_set(folder, jobs=jobs).trials
+    assert trials["status"].tolist() == ["ok", "ok", "failed", "ok", "ok", "ok"]
+    assert trials["reason"].iloc[2] == (
+        "the analysis failed on this log (IndexError: index 0 is out of bounds for axis 0 with size 0); "
+        "please report it with the log"
+    )

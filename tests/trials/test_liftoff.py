@@ -1,5 +1,6 @@
 """Lift-off detection on analytic traces (tests/trials/shapes.py): every shape family to within a
-millisecond, spikes and dropouts ignored, put-downs allowed, and refusal where there is none."""
+millisecond, spikes and dropouts ignored, put-downs allowed, refusal where there is none, and the
+window of the local fit by its documented error model."""
 
 import numpy as np
 import pytest
@@ -8,7 +9,7 @@ from hypothesis import settings as hypothesis_settings
 from hypothesis import strategies as st
 
 from smds_cli.errors import TrialRejected
-from smds_cli.trials.liftoff import _dwelling, _window_counts, despiked, detect_liftoff, value_at
+from smds_cli.trials.liftoff import _dwelling, _fit_choice, _fitter, _window_counts, detect_liftoff
 
 from .shapes import LOAD_KINDS, Profile, Trace, random_trace, sample
 
@@ -121,21 +122,6 @@ def test_no_liftoff_and_no_baseline():
     assert rejected.value.status == "no_liftoff"
 
 
-@hypothesis_settings(max_examples=30)
-@given(
-    coefficients=st.lists(st.floats(-500.0, 500.0), min_size=3, max_size=3),
-    at=st.floats(0.3, 0.7),
-    half_width=st.floats(0.005, 0.05),
-)
-def test_value_at_is_exact_on_quadratics(coefficients, at, half_width):
-    # Truth: a quadratic's value and slope, evaluated by numpy's polyval and calculus.
-    time_s = np.arange(0.0, 1.0, 0.001)
-    values = np.polyval(coefficients, time_s)
-    value, rate, _ = value_at(time_s, values, at, half_width)
-    assert value == pytest.approx(np.polyval(coefficients, at), abs=1e-6)
-    assert rate == pytest.approx(2 * coefficients[0] * at + coefficients[1], abs=1e-4)
-
-
 def first_full_run(band: np.ndarray, dwell: int, start: int) -> int:
     """The definition: the first start from ``start`` whose next ``dwell`` samples are all in."""
     return next((i for i in range(start, band.size - dwell + 1) if band[i : i + dwell].all()), -1)
@@ -173,48 +159,6 @@ def test_dwelling_in_a_band_that_flickers_falls_back_to_one_scan():
     assert _dwelling(band, 10, 0) == 120 and _dwelling(band, 11, 0) == -1
 
 
-@hypothesis_settings(max_examples=100)
-@given(
-    seed=st.integers(0, 2**32 - 1),
-    size=st.integers(1, 60),
-    spikes=st.lists(st.tuples(st.integers(0, 59), st.floats(-400.0, 400.0)), max_size=4),
-    noise=st.floats(0.0, 3.0),
-)
-def test_despiked_is_a_running_median_of_five_test(seed, size, spikes, noise):
-    # Truth: median_of_five_cleaned (medians by sorting); whatever the shortcut for logs without
-    # a step, the result must be this one.
-    rng = np.random.default_rng(seed)
-    values = np.cumsum(rng.normal(0.0, 2.0, size))
-    for at, height in spikes:
-        values[at % size] += height
-    expected, expected_count = median_of_five_cleaned(values, max(8.0 * noise, 5.0))
-    cleaned, count = despiked(values, noise)
-    assert count == expected_count and np.array_equal(cleaned, expected)
-    rows, counts = despiked(np.vstack([values, values[::-1]]), [noise, noise])
-    assert counts.tolist() == [count, count] and np.array_equal(rows[0], cleaned)
-
-
-def median_of_five_cleaned(values: np.ndarray, limit: float) -> tuple[np.ndarray, int]:
-    """The despiking rule by sorting each window of five (edges repeated)."""
-    padded = np.concatenate(([values[0]] * 2, values, [values[-1]] * 2))
-    medians = np.array([np.sort(padded[i : i + 5])[2] for i in range(values.size)])
-    flagged = np.abs(values - medians) > limit
-    return np.where(flagged, medians, values), int(flagged.sum())
-
-
-def test_despiked_on_every_short_log_around_the_limit():
-    # Truth: median_of_five_cleaned, on every log of up to 5 samples over levels on either
-    # side of the 5 gf limit (noise 0), where a shortcut that skips the ends would miss one.
-    levels = (0.0, 4.0, 5.0, 8.0, 10.5)
-    for size in range(1, 6):
-        for combination in np.ndindex(*(len(levels),) * size):
-            values = np.array([levels[k] for k in combination])
-            expected, count = median_of_five_cleaned(values, 5.0)
-            cleaned, spikes = despiked(values, 0.0)
-            assert spikes == count and np.array_equal(cleaned, expected)
-    assert despiked(np.array([0.0, 4.0, 8.0, 0.0]), 0.0)[1] == 1
-
-
 def test_window_counts_are_the_exact_floors_of_the_log_spaced_lengths():
     # Truth: floor(6 (L / 6)^(k / 15)) in integers: the largest m with m^15 <= 6^(15 - k) L^k.
     for longest in (6, 7, 48, 162, 192, 384, 500, 750, 1296, 3072, 20000):
@@ -229,14 +173,48 @@ def test_window_counts_are_the_exact_floors_of_the_log_spaced_lengths():
         assert _window_counts(longest).tolist() == sorted(exact)
 
 
-def test_value_at_reads_a_list_of_channels_as_rows():
-    # Truth: the same call on a 2-D array and on each channel alone.
-    time_s = np.arange(0.0, 1.0, 0.001)
-    channels = [np.sin(7.0 * time_s), np.cos(3.0 * time_s) * 40.0]
-    as_list = value_at(time_s, channels, 0.4321, 0.02)
-    as_rows = value_at(time_s, np.vstack(channels), 0.4321, 0.02)
-    alone = [value_at(time_s, channel, 0.4321, 0.02) for channel in channels]
-    for k in range(2):
-        assert as_list[k] == pytest.approx(as_rows[k], rel=1e-12)
-        assert as_list[k] == pytest.approx([alone[0][k], alone[1][k]], rel=1e-9)
-    assert as_list[2] == pytest.approx(alone[0][2])
+def documented_choice(time_s, base, stop, noise):
+    """The window and degree by the error model of liftoff's docstring, written out plainly: a
+    quartic over the last 0.5 s (numpy's lstsq) estimates d2-d4, each kept as far as it exceeds
+    2 standard errors, doubled; a degree-k fit through n samples spanning h = n dt errs by
+    (k + 1)^2 sigma^2 / n plus its shape error squared (line |d2| h^2/12 + |d3| h^3/20 +
+    |d4| h^4/60, quadratic |d3| h^3/120 + |d4| h^4/210, cubic |d4| h^4/1680); the lowest degree
+    within a factor 2 of the least wins, at its best of the candidate windows."""
+    start = int(np.searchsorted(time_s, time_s[stop - 1] - 0.5))
+    x = time_s[start:stop] - time_s[stop - 1]
+    design = np.vander(x, 5, increasing=True)
+    coefficients = np.linalg.lstsq(design, base[start:stop], rcond=None)[0]
+    variances = np.diag(np.linalg.inv(design.T @ design))
+    factorials = np.array([2.0, 6.0, 24.0])
+    d = [
+        2.0 * factorials[k] * np.sqrt(max(coefficients[k + 2] ** 2 - (2.0 * noise) ** 2 * variances[k + 2], 0.0))
+        for k in range(3)
+    ]
+    counts = _window_counts(stop - start)
+    dt = (time_s[stop - 1] - time_s[start]) / (stop - 1 - start)
+    predicted = []
+    for degree, shape in (
+        (1, lambda h: d[0] * h**2 / 12 + d[1] * h**3 / 20 + d[2] * h**4 / 60),
+        (2, lambda h: d[1] * h**3 / 120 + d[2] * h**4 / 210),
+        (3, lambda h: d[2] * h**4 / 1680),
+    ):
+        predicted.append([(degree + 1) ** 2 * noise**2 / n + shape(n * dt) ** 2 for n in counts])
+    least = [min(row) for row in predicted]
+    degree = next(k for k in range(3) if least[k] <= 2.0 * min(least))
+    return degree + 1, int(counts[int(np.argmin(predicted[degree]))])
+
+
+@pytest.mark.parametrize(("noise", "curvature"), [(1.0, 100.0), (2.0, 200.0), (0.5, 20.0), (1.0, 2000.0)])
+def test_the_window_follows_the_documented_error_model(noise, curvature):
+    """A fall s u + a u^2 (u the time to the crossing, 600 gf/s, exact samples at 1 kHz) under a
+    stated noise: the window and degree are those of the docstring's error model (written out
+    independently above). The first two are cases where the noise term decides: with k sigma /
+    sqrt(n) unsquared, or sigma unsquared, a quadratic over 0.5 s or a shorter line would win (the
+    README's precision table moved from 3.9 to 10 ms with such a mutant and no test noticed)."""
+    time_s = np.arange(1200) / 1000.0
+    u = np.maximum(time_s[1000] - time_s, 0.0)
+    base = 600.0 * u + curvature * u**2
+    chosen = _fit_choice(_fitter(time_s, base), time_s, base, 1001, 0.0, 1e6, noise)
+    assert chosen == documented_choice(time_s, base, 1001, noise)
+    if curvature / noise == 100.0:
+        assert chosen[0] == 1 and chosen[1] < 500  # a line over part of the window: the noise term decided

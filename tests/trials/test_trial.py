@@ -8,9 +8,20 @@ import pytest
 
 from smds_cli.errors import TrialRejected
 from smds_cli.trials.logs import TrialLog
-from smds_cli.trials.trial import AnalysisOptions, analyse_log, measure_trial
+from smds_cli.trials.trial import AnalysisOptions, analyse_log, measure_trial, plausibility
 
-from .shapes import LOAD_KINDS, Profile, Trace, grip_scaled, parallel_trace, random_trace, sample
+from .shapes import (
+    LOAD_KINDS,
+    Profile,
+    Trace,
+    event_trace,
+    grip_scaled,
+    onsets,
+    parallel_trace,
+    random_trace,
+    sample,
+    truths,
+)
 
 
 def true_margin(trace: Trace, cof: float) -> float:
@@ -191,3 +202,247 @@ def test_a_log_in_single_precision_or_integers_is_analysed_in_double():
         narrow = TrialLog(log.time_s.astype(np.float32) if dtype == np.float32 else log.time_s, *arrays[1:], 0)
         wide = TrialLog(*(np.asarray(a, dtype=float) for a in (narrow.time_s, *arrays[1:])), 0)
         assert analyse_log(narrow, 300.0, 0.55) == analyse_log(wide, 300.0, 0.55)
+
+
+def two_digit_trace(weight: float, cof: float, thumb_margin: float, index_margin: float) -> Trace:
+    """Thumb and index with their own minimum-jerk shapes (the index 10 ms later) reading the slip
+    grip W / (2 mu) plus their own margin at the formula's lift-off (scaled to it)."""
+    load = Profile("minjerk", 0.45, 0.8, 1.3 * weight)
+    liftoff_s = load.when(weight)
+    slip = weight / (2.0 * cof)
+    thumb = grip_scaled(Profile("minjerk", 0.40, 1.0, 1.0), liftoff_s, slip + thumb_margin)
+    index = grip_scaled(Profile("minjerk", 0.41, 0.99, 1.0), liftoff_s, slip + index_margin)
+    return Trace(load, thumb, index, weight)
+
+
+@pytest.mark.parametrize(
+    ("thumb_margin", "index_margin", "grip", "margin"),
+    [
+        (60.0, 20.0, "thumb", 60.0),
+        (60.0, 20.0, "index", 20.0),
+        (60.0, 20.0, "mean", 40.0),
+        (60.0, 20.0, "min", 20.0),
+        (20.0, 60.0, "min", 20.0),
+        (20.0, 60.0, "thumb", 20.0),
+    ],
+)
+def test_each_digit_is_read_from_its_own_cell(thumb_margin, index_margin, grip, margin):
+    """Thumb and index read 40 gf apart at lift-off: fn_thumb_gf is the thumb's, fn_index_gf the
+    index's, and --grip picks the digit it names (a swap of the two, or thumb returning the
+    index, fails here). Truth: the margins written into the formulas, eq. 5 per digit."""
+    trace = two_digit_trace(300.0, 0.55, thumb_margin, index_margin)
+    result = analyse_log(sample(trace, 1000, 2.0, 0.2, seed=3), 300.0, 0.55, AnalysisOptions(grip=grip))
+    slip = 300.0 / 1.1
+    assert result["fn_thumb_gf"] == pytest.approx(slip + thumb_margin, abs=0.5)
+    assert result["fn_index_gf"] == pytest.approx(slip + index_margin, abs=0.5)
+    assert result["sm_gf"] == pytest.approx(margin, abs=0.5)
+    assert result["fn_liftoff_gf"] == pytest.approx(slip + margin, abs=0.5)
+
+
+def clipped(log: TrialLog, limit_gf: float, thumb: bool = True, index: bool = True) -> TrialLog:
+    """The log as cells that saturate at ``limit_gf`` read it (only the digits named)."""
+    return TrialLog(
+        log.time_s,
+        np.minimum(log.grip_thumb_gf, limit_gf) if thumb else log.grip_thumb_gf,
+        np.minimum(log.grip_index_gf, limit_gf) if index else log.grip_index_gf,
+        log.base_gf,
+        0,
+    )
+
+
+def test_an_index_cell_saturating_alone_saturates_the_trial():
+    # The index reads slip + 300 = 2443 gf at lift-off, past a 2400 gf limit, and is clipped there;
+    # the thumb reads slip + 40 = 2183 gf, under it. Only the thumb was checked by a mutant that
+    # every test passed. Truth: the formulas' readings against the limit.
+    trace = two_digit_trace(600.0, 0.14, 40.0, 300.0)
+    log = clipped(sample(trace, 500, 2.0, 0.2, seed=7), 2400.0, thumb=False)
+    result = analyse_log(log, 600.0, 0.14, AnalysisOptions(limit_gf=2400.0))
+    assert result["status"] == "saturated" and result["reason"].startswith("the index cell read 2400 gf")
+    assert np.isnan(result["sm_gf"])
+    higher = analyse_log(log, 600.0, 0.14, AnalysisOptions(limit_gf=2600.0))
+    assert higher["status"] == "ok"  # the same log under a higher limit: nothing saturates
+
+
+def test_an_index_cell_near_its_limit_is_warned_of():
+    # The index reads slip + 250 gf = 2393 gf at lift-off and 2565 gf 25 ms later, the last of the
+    # samples F_nm is read from: within 3 % of a 2600 gf limit, under it; the thumb (2183 gf, and
+    # under 2400 gf by then) is not. Truth: the formulas' readings against the limit.
+    trace = two_digit_trace(600.0, 0.14, 40.0, 250.0)
+    result = analyse_log(sample(trace, 500, 2.0, 0.2, seed=8), 600.0, 0.14, AnalysisOptions(limit_gf=2600.0))
+    assert result["status"] == "ok" and "near saturation: the index cell read" in result["warnings"]
+    assert "the thumb cell" not in result["warnings"]
+
+
+def test_one_glitch_sample_is_despiked_not_a_saturation():
+    # One 5000 gf sample on the thumb mid-loading: replaced by its neighbours' median and warned
+    # of; the trial is ok with its planted margin (it was `saturated`, and its point OL). A
+    # three-sample run at the limit is no spike: that saturates.
+    trace = minjerk_trace(300.0, 0.55, 40.0)
+    log = sample(trace, 500, 2.0, 0.2, seed=9)
+    thumb = log.grip_thumb_gf.copy()
+    at = int(np.searchsorted(log.time_s, 0.8))
+    thumb[at] = 5000.0
+    result = analyse_log(TrialLog(log.time_s, thumb, log.grip_index_gf, log.base_gf, 0), 300.0, 0.55)
+    assert result["status"] == "ok" and result["sm_gf"] == pytest.approx(40.0, abs=0.5)
+    assert "spikes: 1 sample(s) of the thumb cell replaced" in result["warnings"]
+    thumb[at : at + 3] = 3100.0
+    held = analyse_log(TrialLog(log.time_s, thumb, log.grip_index_gf, log.base_gf, 0), 300.0, 0.55)
+    assert held["status"] == "saturated" and held["reason"].startswith("the thumb cell read 3100 gf at 0.80")
+
+
+def test_an_index_cell_at_its_limit_in_the_hold_only_costs_the_hold_figures():
+    # The index alone climbs past 3100 gf 0.3 s after lift-off: the margin stands, the hold's
+    # figures are unknown (warned of). Truth: the formula's grip at lift-off, far under the limit.
+    trace = minjerk_trace(300.0, 0.55, 40.0)
+    log = sample(trace, 500, 2.0, 0.2, seed=10)
+    index = np.where(log.time_s > trace.liftoff_s + 0.3, 3100.0, log.grip_index_gf)
+    result = analyse_log(TrialLog(log.time_s, log.grip_thumb_gf, index, log.base_gf, 0), 300.0, 0.55)
+    assert result["status"] == "ok" and result["sm_gf"] == pytest.approx(40.0, abs=0.5)
+    assert np.isnan(result["hold_grip_gf"]) and "hold: a grip cell reached its limit" in result["warnings"]
+
+
+def test_the_implausible_bound_is_four_errors_plus_the_resolution():
+    # README's rule, in hand numbers: with an error of 0.5 gf and a 1 gf resolution a margin is
+    # implausible below -(4 x 0.5 + 1) = -3 gf (with 1 error instead of 4 the bound is -1.5 gf).
+    assert plausibility(-2.9, 0.5, 270.0, 272.9, 1.0)[0] == "ok"
+    status, reason = plausibility(-3.1, 0.5, 270.0, 273.1, 1.0)
+    assert status == "implausible" and "below the slip force" in reason
+    assert plausibility(-8.9, 2.0, 270.0, 278.9, 1.0)[0] == "ok"  # the bound -(4 x 2 + 1) = -9 gf
+    assert plausibility(-9.1, 2.0, 270.0, 279.1, 1.0)[0] == "implausible"
+
+
+def without(log: TrialLog, start_s: float, end_s: float) -> TrialLog:
+    """The log with no samples between two times (a gap)."""
+    keep = (log.time_s < start_s) | (log.time_s > end_s)
+    return TrialLog(log.time_s[keep], log.grip_thumb_gf[keep], log.grip_index_gf[keep], log.base_gf[keep], 0)
+
+
+def thinned(log: TrialLog, after_s: float, every: int) -> TrialLog:
+    """The log with only every ``every``-th sample from ``after_s`` on (the rig's rate changes)."""
+    keep = (log.time_s < after_s) | (np.arange(log.time_s.size) % every == 0)
+    return TrialLog(log.time_s[keep], log.grip_thumb_gf[keep], log.grip_index_gf[keep], log.base_gf[keep], 0)
+
+
+@pytest.mark.parametrize(
+    ("start", "end", "where"),
+    [(-0.15, 0.15, "the lift-off"), (-0.25, 0.05, "the lift-off"), (0.05, 0.15, "the in-air hold")],
+    ids=["300 ms across lift-off", "300 ms ending just after it", "100 ms in the hold"],
+)
+def test_a_gap_across_the_liftoff_or_its_hold_rejects_the_trial(start, end, where):
+    # Planted Sm 40 gf; with no samples from lift-off + start to lift-off + end the trial was `ok`
+    # with Sm 16 or 67 gf (or no_liftoff for the wrong reason). Truth: the gap's times, cut here.
+    trace = minjerk_trace(300.0, 0.55, 40.0)
+    log = without(sample(trace, 1000, 2.0, 0.5, seed=1), trace.liftoff_s + start, trace.liftoff_s + end)
+    with pytest.raises(TrialRejected) as rejected:
+        analyse_log(log, 300.0, 0.55)
+    assert rejected.value.status in ("gap", "no_liftoff")
+    assert "no samples from" in rejected.value.reason
+    if rejected.value.status == "gap":
+        assert f"a gap across {where}" in rejected.value.reason
+
+
+def test_a_gap_away_from_the_liftoff_is_a_warning():
+    # 60 ms missing in the preload, 0.2 s before the load starts, and 50 ms well after the hold:
+    # the margin is read as without them (truth: the formula's margin); both are warned of.
+    trace = minjerk_trace(300.0, 0.55, 40.0)
+    log = without(sample(trace, 1000, 2.0, 0.5, seed=1), 0.25, 0.31)
+    log = without(log, trace.liftoff_s + 0.6, trace.liftoff_s + 0.65)
+    result = analyse_log(log, 300.0, 0.55)
+    assert result["status"] == "ok" and result["sm_gf"] == pytest.approx(40.0, abs=1.0)
+    assert (
+        "gap: 2 gap(s) in time_s away from the lift-off and its hold, the first no samples from 0.2"
+        in (result["warnings"])
+    )
+
+
+@pytest.mark.parametrize("every", [2, 5, 10])
+@pytest.mark.parametrize("after", [0.3, 1.0], ids=["before loading", "after lift-off"])
+def test_a_log_that_changes_rate_mid_way_is_analysed_in_seconds(every, after):
+    """1 kHz, then every 2nd to 10th sample from 0.3 s (the loading phase at the lower rate) or from
+    lift-off + 28 ms (the hold at 100 Hz: counting the hold in samples at the mean rate wanted
+    more than the log had, and rejected it). Truth: the formula's margin, onsets and peak rates;
+    the events come within what the lower rate allows."""
+    trace = event_trace("linear")
+    log = sample(trace, 1000, trace.liftoff_s + 0.35, 0.2, seed=4)
+    moved = thinned(log, after if after < 1 else trace.liftoff_s + 0.028, every)
+    result = analyse_log(moved, 300.0, 0.55)
+    clean = analyse_log(log, 300.0, 0.55)
+    assert result["status"] == "ok" and result["sm_gf"] == pytest.approx(clean["sm_gf"], abs=1.0)
+    assert np.max(np.abs(onsets(result) - truths(trace))) < 0.010
+    assert result["peak_load_rate_gfs"] == pytest.approx(420.0 / 0.6, rel=0.05)  # the load's ramp
+    assert result["peak_grip_rate_gfs"] == pytest.approx(600.0 / 0.8, rel=0.05)
+
+
+def test_the_hold_is_counted_in_seconds():
+    # At 1 kHz up to 20 ms after lift-off, 100 Hz after: a log ending 0.15 s after lift-off has
+    # no 0.2 s hold whatever its sample count; one ending 0.25 s after has. Truth: the seconds.
+    trace = minjerk_trace(300.0, 0.55, 40.0)
+    for extra_s, holds in ((0.15, False), (0.25, True)):
+        log = thinned(sample(trace, 1000, trace.liftoff_s + extra_s, 0.5, seed=2), trace.liftoff_s + 0.02, 10)
+        if holds:
+            assert analyse_log(log, 300.0, 0.55)["sm_gf"] == pytest.approx(40.0, abs=1.0)
+            continue
+        with pytest.raises(TrialRejected, match="does not stay at its lowest level for 0.2 s"):
+            analyse_log(log, 300.0, 0.55)
+
+
+def test_a_log_without_a_sampled_fall_has_no_liftoff():
+    # The issue's 7-row log: at rest to 0.3 s, in the air from 0.5 s, 10 ms apart then 200 ms: no
+    # sample of the fall, so no lift-off time (it was `ok`, Sm 50 +- 0.006 gf).
+    time_s = np.array([0.0, 0.1, 0.2, 0.3, 0.5, 0.51, 0.71])
+    grip = np.array([0.0, 0.0, 0.0, 0.0, 322.7, 322.7, 322.7])
+    base = np.array([300.0, 300.0, 300.0, 300.0, 0.0, 0.0, 0.0])
+    with pytest.raises(TrialRejected) as rejected:
+        analyse_log(TrialLog(time_s, grip, grip.copy(), base, 0), 300.0, 0.55)
+    assert rejected.value.status == "no_liftoff" and "the loading phase is not sampled" in rejected.value.reason
+
+
+def test_a_time_column_in_milliseconds_is_named():
+    # A 1 kHz log timed in ms lasts "2000 s" with 1 s steps: the baseline holds one sample. The
+    # reason said "lasts 2e+03 s: too short"; now it says what is wrong.
+    trace = minjerk_trace(300.0, 0.55, 40.0)
+    log = sample(trace, 1000, 2.0, 0.5, seed=1)
+    in_ms = TrialLog(1000.0 * log.time_s, log.grip_thumb_gf, log.grip_index_gf, log.base_gf, 0)
+    with pytest.raises(TrialRejected) as rejected:
+        analyse_log(in_ms, 300.0, 0.55)
+    assert rejected.value.status == "no_baseline"
+    assert "time_s steps by 1 s (1 Hz); it looks like milliseconds (steps of 1 ms would be 1000 Hz" in (
+        rejected.value.reason
+    )
+
+
+@pytest.mark.parametrize(
+    ("change", "status", "reason"),
+    [
+        ("nan", None, "dropped rows: 1 unreadable row(s) dropped"),
+        ("nans", "bad_rows", "30 of 2000 rows have a missing, non-numeric or impossible value"),
+        ("huge", None, "dropped rows: 1 unreadable row(s) dropped"),
+        ("backwards", "bad_time", "time_s does not strictly increase (at 0.9985 s after 0.999 s)"),
+        ("short", "bad_rows", "not four series of one length"),
+    ],
+)
+def test_a_log_from_any_reader_is_checked(change, status, reason):
+    # Another reader's TrialLog gets the log format's checks: a NaN or a 1e300 row is dropped and
+    # counted (more than 1 % rejects), time must increase, channels must match in length.
+    trace = minjerk_trace(300.0, 0.55, 40.0)
+    log = sample(trace, 1000, 2.0, 0.2, seed=1, phase=0.0)
+    time_s, thumb, base = log.time_s.copy(), log.grip_thumb_gf.copy(), log.base_gf.copy()
+    if change == "nan":
+        thumb[700] = np.nan
+    elif change == "nans":
+        base[600:630] = np.nan
+    elif change == "huge":
+        thumb[700] = 1e300
+    elif change == "backwards":
+        time_s[1000] = 0.9985
+    else:
+        base = base[:-1]
+    moved = TrialLog(time_s, thumb, log.grip_index_gf, base, 0)
+    if status is None:
+        result = analyse_log(moved, 300.0, 0.55)
+        assert result["status"] == "ok" and reason in result["warnings"]
+        assert result["sm_gf"] == pytest.approx(40.0, abs=0.5)
+        return
+    with pytest.raises(TrialRejected) as rejected:
+        analyse_log(moved, 300.0, 0.55)
+    assert rejected.value.status == status and reason in rejected.value.reason

@@ -1,0 +1,136 @@
+"""A log's time base: its sample period, the stretches of time the detectors count in seconds,
+and the gaps in it.
+
+A log need not be sampled at one rate: a rig may change rate mid-way, drop a few rows, or stop
+for a while. The detectors therefore count their windows (the lift-off's dwell, the in-air hold,
+the baseline) in seconds on the time column itself, never in samples at a mean rate. A **gap** is
+a step longer than ``GAP_PERIODS`` local sample periods (the median of the ``NEIGHBOURS`` steps on
+either side), so three or more samples are missing: a rate change is not a gap (the steps after
+it are as long), two dropped rows are not one either.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from smds_cli.trials.events import Forces
+
+GAP_PERIODS = 3.5
+NEIGHBOURS = 5
+TIME_TOLERANCE = 1e-6  # of a sample period: times printed to a few digits meet a window's end exactly
+UNEVEN_SHARE = 0.01  # steps differing by more than this share make a log uneven (events resample it)
+MAX_GRID_FACTOR = 4  # a uniform grid for the events holds at most this many times the log's samples
+
+
+@dataclass(frozen=True)
+class Gap:
+    """No samples between ``start_s`` and ``end_s``: the step after sample ``index``."""
+
+    index: int
+    start_s: float
+    end_s: float
+    periods: float  # how many local sample periods the step spans
+
+    @property
+    def duration_s(self) -> float:
+        return self.end_s - self.start_s
+
+    def describe(self) -> str:
+        return (
+            f"no samples from {self.start_s:.4g} s to {self.end_s:.4g} s "
+            f"({1000.0 * self.duration_s:.4g} ms, {self.periods:.0f} sample periods)"
+        )
+
+
+def median_period_s(time_s: np.ndarray) -> float:
+    """The median step of the time column (NaN for fewer than two samples)."""
+    steps = np.diff(time_s)
+    return float(np.median(steps)) if steps.size else float("nan")
+
+
+def window_end(time_s: np.ndarray, start: int, seconds: float, period_s: float) -> int:
+    """The end (exclusive) of the samples from ``start`` within ``seconds`` of it, [t, t + seconds)."""
+    return int(np.searchsorted(time_s, time_s[start] + seconds - TIME_TOLERANCE * period_s, side="left"))
+
+
+def window_ends(time_s: np.ndarray, seconds: float, period_s: float, first: int = 0) -> np.ndarray:
+    """:func:`window_end` of every sample from ``first`` on."""
+    return np.searchsorted(time_s, time_s[first:] + (seconds - TIME_TOLERANCE * period_s), side="left")
+
+
+def covers(time_s: np.ndarray, start: int, seconds: float, period_s: float) -> bool:
+    """Whether the log goes on for ``seconds`` from sample ``start``: its samples from there, each
+    standing for one sample period, span at least that long."""
+    last = time_s.size - 1
+    if last <= start:
+        return False
+    step = float(time_s[last] - time_s[last - 1])
+    return float(time_s[last] - time_s[start]) + step >= seconds - TIME_TOLERANCE * period_s
+
+
+def gaps(time_s: np.ndarray) -> list[Gap]:
+    """Every gap of the time column (steps over ``GAP_PERIODS`` times their neighbours' median)."""
+    steps = np.diff(time_s)
+    if steps.size < 2 or float(steps.max()) <= GAP_PERIODS * float(steps.min()):
+        return []  # no step is that much longer than any other
+    candidates = np.flatnonzero(steps > GAP_PERIODS * float(steps.min()))
+    padded = np.concatenate((np.full(NEIGHBOURS, np.nan), steps, np.full(NEIGHBOURS, np.nan)))
+    around = np.lib.stride_tricks.sliding_window_view(padded, 2 * NEIGHBOURS + 1)[candidates]
+    around = np.delete(around, NEIGHBOURS, axis=1)  # the step itself is not its own neighbour
+    local = np.nanmedian(around, axis=1)
+    long = steps[candidates] > GAP_PERIODS * local
+    return [
+        Gap(int(k), float(time_s[k]), float(time_s[k + 1]), float(steps[k] / period))
+        for k, period in zip(candidates[long], local[long])
+    ]
+
+
+def overlapping(found: list[Gap], start_s: float, end_s: float) -> list[Gap]:
+    """The gaps that reach into [start_s, end_s]."""
+    return [gap for gap in found if gap.end_s > start_s and gap.start_s < end_s]
+
+
+def is_uneven(time_s: np.ndarray) -> bool:
+    """Whether the steps differ by more than ``UNEVEN_SHARE`` (a rate change, dropped rows, a gap, jitter)."""
+    steps = np.diff(time_s)
+    return steps.size > 0 and float(steps.max()) > (1.0 + UNEVEN_SHARE) * float(steps.min())
+
+
+def uniform_grid(time_s: np.ndarray) -> np.ndarray:
+    """Times at one rate over the log's span: the median step, or longer where that would give more
+    than ``MAX_GRID_FACTOR`` times the log's samples (a burst of short steps)."""
+    span = float(time_s[-1] - time_s[0])
+    period = max(median_period_s(time_s), span / (MAX_GRID_FACTOR * time_s.size))
+    return time_s[0] + period * np.arange(int(span / period + TIME_TOLERANCE) + 1)
+
+
+def looks_like_milliseconds(period_s: float) -> bool:
+    """Whether a median step this long (in the log's time unit) would be a usual rig's rate, 10 Hz
+    to 100 kHz, if the column were in milliseconds."""
+    return 1e-2 <= period_s <= 100.0
+
+
+def on_uniform_grid(forces: Forces) -> Forces:
+    """The forces the events are read from (:class:`~smds_cli.trials.events.Forces`) linearly
+    interpolated onto one steady rate (:func:`uniform_grid`), for a log whose rate varies: the
+    force rates are Savitzky-Golay derivatives at one rate. The baseline and the plateau's end are
+    the grid's samples up to the same instants."""
+    grid = uniform_grid(forces.time_s)
+    channels = [np.interp(grid, forces.time_s, force) for force in (forces.thumb_gf, forces.index_gf)]
+    channels += [np.interp(grid, forces.time_s, force) for force in (forces.grip_gf, forces.load_gf)]
+    baseline = int(np.searchsorted(grid, forces.time_s[max(forces.baseline - 1, 0)], side="right"))
+    plateau_stop = int(np.searchsorted(grid, forces.time_s[forces.plateau_stop - 1], side="right"))
+    return replace(
+        forces,
+        time_s=grid,
+        thumb_gf=channels[0],
+        index_gf=channels[1],
+        grip_gf=channels[2],
+        load_gf=channels[3],
+        baseline=baseline,
+        plateau_stop=plateau_stop,
+    )
