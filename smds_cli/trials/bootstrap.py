@@ -23,7 +23,12 @@ import numpy as np
 import pandas as pd
 from scipy.stats import norm, t
 
+from smds_cli.errors import TrialSetError
 from smds_cli.trials.margins import harrell_davis_weights, round_half_away
+
+MAX_RESAMPLES = 100_000  # a 95 % interval's ends are steady to a few tenths of a percent long before
+CHUNK_VALUES = 2**21  # resamples are drawn and reduced in chunks of arrays of about this many values
+MAX_OPTIMA_VALUES = 50_000_000  # a (resamples, points) table of optima is at most this large (400 MB)
 
 LOWEST14_INTERVAL_NOTE = (
     "the lowest-14 average's bootstrap intervals are not 95 % intervals: a resample repeats "
@@ -40,13 +45,36 @@ def interval_note(estimator: str, resamples: int) -> str | None:
     return LOWEST14_INTERVAL_NOTE + ": read them as the resampling spread, or use --estimator quantile"
 
 
+def check_resamples(resamples: int, points: int = 1) -> None:
+    """Refuse, before any work, more than ``MAX_RESAMPLES`` resamples, or a table of optima of
+    more than ``MAX_OPTIMA_VALUES`` values."""
+    if resamples > MAX_RESAMPLES:
+        raise TrialSetError(
+            f"bootstrap must be at most {MAX_RESAMPLES} resamples (1000 is usual; the interval's ends are "
+            f"steady long before), but got {resamples}"
+        )
+    if resamples * points > MAX_OPTIMA_VALUES:
+        raise TrialSetError(
+            f"{resamples} resamples of {points} points make {resamples * points} optima, more than the "
+            f"{MAX_OPTIMA_VALUES} held at once: ask for fewer resamples"
+        )
+
+
 def subject_counts(n_subjects: int, resamples: int, seed: int) -> np.ndarray:
     """Step 1: (resamples, subjects) counts of a draw of ``n_subjects`` with replacement."""
+    return np.vstack(list(count_chunks(n_subjects, resamples, seed, resamples)))
+
+
+def count_chunks(n_subjects: int, resamples: int, seed: int, rows: int):
+    """Step 1 in chunks of at most ``rows`` resamples, in order: the same counts as one draw of
+    them all (each resample's subjects are drawn in turn from one generator)."""
     rng = np.random.default_rng(seed)
-    draws = rng.integers(0, n_subjects, size=(resamples, n_subjects))
-    counts = np.zeros((resamples, n_subjects), dtype=np.int64)
-    np.add.at(counts, (np.repeat(np.arange(resamples), n_subjects), draws.ravel()), 1)
-    return counts
+    for start in range(0, resamples, max(1, rows)):
+        size = min(max(1, rows), resamples - start)
+        draws = rng.integers(0, n_subjects, size=(size, n_subjects))
+        counts = np.zeros((size, n_subjects), dtype=np.int64)
+        np.add.at(counts, (np.repeat(np.arange(size), n_subjects), draws.ravel()), 1)
+        yield counts
 
 
 def lowest_average_resamples(
@@ -113,13 +141,14 @@ def point_intervals(
     resolution_gf: float = 1.0,
     quantile: float = 0.2,
 ) -> pd.DataFrame:
-    """Each point's interval: columns ``weight_gf, cof, ci_low_gf, ci_high_gf`` (steps 1-3)."""
-    points = ok_trials[["weight_gf", "cof"]].drop_duplicates()
-    optima = resampled_optima(ok_trials, points, estimator, resamples, seed, lowest, resolution_gf, quantile)
-    subjects_at = ok_trials.groupby(["weight_gf", "cof"], sort=False)["subject"].nunique()
+    """Each point's interval: columns ``weight_gf, cof, ci_low_gf, ci_high_gf`` (steps 1-3), one
+    point at a time, so memory holds one point's resamples whatever the number of points."""
+    check_resamples(resamples)
     rows = []
-    for column, (weight, cof) in enumerate(zip(points["weight_gf"], points["cof"])):
-        low, high = interval(optima[:, column], confidence, int(subjects_at[(weight, cof)]))
+    for (weight, cof), estimates, n_subjects in _point_estimates(
+        ok_trials, None, estimator, resamples, seed, lowest, resolution_gf, quantile
+    ):
+        low, high = interval(estimates, confidence, n_subjects)
         rows.append({"weight_gf": weight, "cof": cof, "ci_low_gf": low, "ci_high_gf": high})
     return pd.DataFrame(rows, columns=["weight_gf", "cof", "ci_low_gf", "ci_high_gf"])
 
@@ -139,6 +168,31 @@ def _resampled_estimates(
     return lowest_average_resamples(margins_gf, subject, counts, lowest, resolution_gf)
 
 
+def _point_estimates(ok_trials, points, estimator, resamples, seed, lowest, resolution_gf, quantile):
+    """For each point (those of ``ok_trials`` in order of appearance, or ``points``' rows): the
+    point, its estimate in every resample of the subjects (NaN without trials), and how many
+    subjects it has. The subjects are drawn again for each point, in chunks of about
+    ``CHUNK_VALUES`` values, from the same seed, so every point sees the same draws."""
+    subjects, subject_index = np.unique(ok_trials["subject"].astype(str), return_inverse=True)
+    grouped = ok_trials.assign(_subject=subject_index).groupby(["weight_gf", "cof"], sort=False)
+    at_point = {(float(weight), float(cof)): rows for (weight, cof), rows in grouped}
+    wanted = (
+        list(at_point) if points is None else list(zip(points["weight_gf"].astype(float), points["cof"].astype(float)))
+    )
+    for point in wanted:
+        rows = at_point.get(point)
+        if rows is None:
+            yield point, np.full(resamples, np.nan), 0
+            continue
+        margins, subject = rows["sm_gf"].to_numpy(float), rows["_subject"].to_numpy()
+        width = max(subjects.size, margins.size + 1)
+        estimates = [
+            _resampled_estimates(margins, subject, counts, estimator, lowest, resolution_gf, quantile)
+            for counts in count_chunks(subjects.size, resamples, seed, CHUNK_VALUES // width)
+        ]
+        yield point, np.concatenate(estimates), int(np.unique(subject).size)
+
+
 def resampled_optima(
     ok_trials: pd.DataFrame,
     points: pd.DataFrame,
@@ -155,20 +209,14 @@ def resampled_optima(
     The subjects drawn are those of ``ok_trials`` (columns ``subject, weight_gf, cof, sm_gf``)
     with the draws of :func:`point_intervals` for the same seed, so its intervals are the
     expanded percentile intervals of these columns. NaN where a resample drew none of a point's
-    subjects, and in every row of a point without trials.
+    subjects, and in every row of a point without trials. At most ``MAX_RESAMPLES`` resamples
+    and ``MAX_OPTIMA_VALUES`` optima (TrialSetError before any work).
     """
+    check_resamples(resamples, len(points))
     optima = np.full((resamples, len(points)), np.nan)
     if ok_trials.empty:
         return optima
-    subjects, subject_index = np.unique(ok_trials["subject"].astype(str), return_inverse=True)
-    counts = subject_counts(subjects.size, resamples, seed)
-    grouped = ok_trials.assign(_subject=subject_index).groupby(["weight_gf", "cof"], sort=False)
-    at_point = {(float(weight), float(cof)): rows for (weight, cof), rows in grouped}
-    for column, point in enumerate(zip(points["weight_gf"].astype(float), points["cof"].astype(float))):
-        rows = at_point.get(point)
-        if rows is not None:
-            margins, subject = rows["sm_gf"].to_numpy(float), rows["_subject"].to_numpy()
-            optima[:, column] = _resampled_estimates(
-                margins, subject, counts, estimator, lowest, resolution_gf, quantile
-            )
+    found = _point_estimates(ok_trials, points, estimator, resamples, seed, lowest, resolution_gf, quantile)
+    for column, (_, estimates, _) in enumerate(found):
+        optima[:, column] = estimates
     return optima

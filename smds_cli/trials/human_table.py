@@ -21,6 +21,20 @@ HUMAN_COLUMNS = ["weight_gf", "cof", "status", "n_trials", "n_used", "sm_gf", "s
 INTERVAL_COLUMNS = ["ci_low_gf", "ci_high_gf"]
 NUMERIC_COLUMNS = ["weight_gf", "cof", "n_trials", "n_used", "sm_gf", "sm_pct"]
 STATUSES = ("ok", "OL", "insufficient")
+# What a human table's numbers may be. Weights and CoFs as the tools take them, from a milligram
+# and a thousandth up (below, W / (2 mu) and eq. 7's 2 mu Sm / W leave the range the design's fits
+# can square); margins up to ten times the heaviest weight, a hundred times the slip force as Sm%.
+BOUNDS = {
+    "weight_gf": (1e-3, MAX_WEIGHT_GF),
+    "cof": (1e-3, MAX_COF),
+    "sm_gf": (-10 * MAX_WEIGHT_GF, 10 * MAX_WEIGHT_GF),
+    "sm_pct": (-1e4, 1e4),
+    "ci_low_gf": (-10 * MAX_WEIGHT_GF, 10 * MAX_WEIGHT_GF),
+    "ci_high_gf": (-10 * MAX_WEIGHT_GF, 10 * MAX_WEIGHT_GF),
+    "n_trials": (0, 1e9),
+    "n_used": (0, 1e9),
+}
+WHOLE = ("n_trials", "n_used")
 
 
 def _numeric(table: pd.DataFrame, column: str, source: str) -> pd.Series:
@@ -38,10 +52,14 @@ def _numeric(table: pd.DataFrame, column: str, source: str) -> pd.Series:
 
 def _check_row(record, row: int, source: str, intervals: bool) -> None:
     where = f"{source}: row {row}"
-    for column, highest in (("weight_gf", MAX_WEIGHT_GF), ("cof", MAX_COF)):
-        if not (0 < getattr(record, column) <= highest):
+    for column, (lowest, highest) in BOUNDS.items():
+        value = getattr(record, column, np.nan)
+        if np.isnan(value) and column not in ("weight_gf", "cof"):
+            continue  # an empty cell: whether it may be is checked below
+        kind = "a whole number" if column in WHOLE else "a number"
+        if not (lowest <= value <= highest) or (column in WHOLE and value != int(value)):
             raise InputDataError(
-                f"{where}, column {column}: expected a number in (0, {highest:g}], but got {getattr(record, column)}"
+                f"{where}, column {column}: expected {kind} in [{lowest:g}, {highest:g}], but got {value:g}"
             )
     if record.status not in STATUSES:
         raise InputDataError(

@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.errors import TrialSetError, check_settings
-from smds_cli.trials.bootstrap import point_intervals
+from smds_cli.trials.bootstrap import check_resamples, point_intervals
 from smds_cli.trials.human_table import HUMAN_COLUMNS, INTERVAL_COLUMNS
 from smds_cli.trials.margins import lower_quantile, lowest_weighted_average, safety_margin_pct
 
@@ -59,6 +59,7 @@ def check_optimum_options(options: OptimumOptions) -> None:
             f"bootstrap must be 0 (off) or at least {MIN_RESAMPLES} resamples (1000 is usual): a "
             f"{options.confidence:.0%} interval's ends are quantiles of the resamples, but got {options.bootstrap}"
         )
+    check_resamples(options.bootstrap)
     for name in ("quantile", "confidence"):
         value = getattr(options, name)
         if not 0 < value < 1:

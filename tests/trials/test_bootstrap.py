@@ -164,3 +164,39 @@ def test_resampled_optima_are_the_point_intervals_resamples():
     table = point_intervals(trials, "quantile", 400, seed=1)
     assert interval(robust, 0.95, SUBJECTS) == pytest.approx(tuple(table.iloc[0][["ci_low_gf", "ci_high_gf"]]))
     assert resampled_optima(trials.iloc[:0], points, "quantile", 5, 1).shape == (5, 3)
+
+
+def test_too_many_resamples_are_refused_before_any_work():
+    # `analyze --bootstrap 1000000000` ended in a MemoryError (a 14 x 1e9 draw); the limit is
+    # checked on the options, before a log is read, and by the bootstrap itself.
+    with pytest.raises(TrialSetError, match="bootstrap must be at most 100000 resamples"):
+        OptimumOptions(bootstrap=1_000_000_000)
+    trials = pd.DataFrame({"weight_gf": [300.0], "cof": [0.5], "subject": ["E1"], "sm_gf": [40.0]})
+    with pytest.raises(TrialSetError, match="bootstrap must be at most 100000 resamples"):
+        point_intervals(trials, "lowest14", 100_001, seed=0)
+    points = pd.DataFrame({"weight_gf": np.arange(1000.0), "cof": np.full(1000, 0.5)})
+    with pytest.raises(TrialSetError, match="100000 resamples of 1000 points make 100000000 optima"):
+        resampled_optima(trials, points, "lowest14", 100_000, seed=0)
+
+
+def test_resamples_drawn_in_chunks_are_the_draws_of_one(table1_margins, monkeypatch):
+    # Memory holds a chunk of resamples at a time; the draws, and so the intervals, are those of
+    # one draw of them all. Truth: numpy's generator asked for every resample at once.
+    import smds_cli.trials.bootstrap as bootstrap
+
+    rng = np.random.default_rng(9)
+    draws = rng.integers(0, SUBJECTS, size=(300, SUBJECTS))
+    expected = np.array([np.bincount(row, minlength=SUBJECTS) for row in draws])
+    chunks = list(bootstrap.count_chunks(SUBJECTS, 300, 9, rows=7))
+    assert [c.shape[0] for c in chunks] == [7] * 42 + [6] and np.array_equal(np.vstack(chunks), expected)
+    trials = pd.DataFrame(
+        {
+            "weight_gf": 300.0,
+            "cof": 0.55,
+            "subject": np.repeat([f"E{k}" for k in range(SUBJECTS)], REPETITIONS),
+            "sm_gf": table1_margins,
+        }
+    )
+    whole = point_intervals(trials, "quantile", 500, seed=3)
+    monkeypatch.setattr(bootstrap, "CHUNK_VALUES", 100)  # chunks of one resample
+    pd.testing.assert_frame_equal(point_intervals(trials, "quantile", 500, seed=3), whole)

@@ -72,3 +72,49 @@ def test_noise_moves_the_robust_estimator_by_less_than_the_noise(table1_trials):
     assert table.loc[(0.0, "lowest14"), "max_move_gf"] == 0 == table.loc[(0.0, "quantile"), "max_move_gf"]
     assert table.loc[(1.0, "quantile"), "max_move_gf"] < 2.0
     assert table.loc[(1.0, "lowest14"), "max_move_gf"] > 5.0
+
+
+def test_counts_of_saturated_and_rejected_trials_are_apart():
+    # Hand-counted: 2 ok, 1 saturated, 1 implausible, 2 rejected by their logs: n_rejected is the
+    # 3 without a usable margin (implausible counts, saturated does not), n_saturated the 1.
+    statuses = ["ok", "saturated", "ok", "implausible", "missing", "gap"]
+    trials = pd.DataFrame(
+        {
+            "weight_gf": 300.0,
+            "cof": 0.55,
+            "status": statuses,
+            "sm_gf": [40.0, np.nan, 50.0, -30.0, np.nan, np.nan],
+            "subject": [f"E{k}" for k in range(6)],
+        }
+    )
+    row = point_optima(trials, OptimumOptions(ol_policy="exclude")).iloc[0]
+    assert (row["n_trials"], row["n_used"], row["n_saturated"], row["n_rejected"]) == (6, 2, 1, 3)
+    assert row["sm_gf"] == 45.0  # the lowest-14 average of 40 and 50, each once
+
+
+def test_points_come_lightest_first_and_most_slippery_last():
+    # Tables 3-4's layout read as rows: weights ascending, within a weight CoFs descending,
+    # whatever order the trials come in. Truth: the order written out by hand.
+    points = [(900.0, 0.07), (300.0, 0.07), (300.0, 0.75), (500.0, 0.28), (300.0, 0.28), (900.0, 0.75)]
+    trials = pd.DataFrame(
+        {
+            "weight_gf": [w for w, _ in points],
+            "cof": [c for _, c in points],
+            "status": "ok",
+            "sm_gf": 40.0,
+            "subject": "E1",
+        }
+    )
+    optimum = point_optima(trials)
+    expected = [(300.0, 0.75), (300.0, 0.28), (300.0, 0.07), (500.0, 0.28), (900.0, 0.75), (900.0, 0.07)]
+    assert list(zip(optimum["weight_gf"], optimum["cof"])) == expected
+
+
+@pytest.mark.parametrize(("lowest", "expected"), [(1, 10.0), (2, 38.0 / 3.0), (3, 13.5), (14, 14.4)])
+def test_lowest_takes_that_many_distinct_margins(lowest, expected):
+    # Margins 10, 14, 14, 16, 18 gf, the lowest-N weighted average (Table 2's rule) by hand: the
+    # N lowest distinct values, each weighted by how often it occurs: N=1: 10; N=2: (10 + 2 x 14)
+    # / 3; N=3: (10 + 28 + 16) / 4 = 13.5; N=14 (all four): 72 / 5 = 14.4.
+    margins = [10.0, 14.0, 14.0, 16.0, 18.0]
+    trials = pd.DataFrame({"weight_gf": 300.0, "cof": 0.55, "status": "ok", "sm_gf": margins, "subject": "E1"})
+    assert point_optima(trials, OptimumOptions(lowest=lowest)).iloc[0]["sm_gf"] == pytest.approx(expected)
