@@ -1,8 +1,10 @@
 """smds analyze and smds synth on small trial sets."""
 
+import numpy as np
 import pandas as pd
+import pytest
 
-from tests.demo_sets import demo_subset
+from tests.demo_sets import demo_subset, formula_set
 
 
 def small_trial_set(folder, broken: bool = False):
@@ -100,3 +102,53 @@ def test_a_manifest_without_rows_is_one_line(run, tmp_path):
     (tmp_path / "set" / "trials.csv").write_text("trial_id,subject,weight_gf,cof,repetition,file\n")
     result = run("analyze", tmp_path / "set", "--out", tmp_path / "out")
     assert result.exit_code == 1 and result.stderr.strip().endswith("lists no trials (a header and no rows)")
+
+
+@pytest.mark.parametrize(("grip", "margin"), [("thumb", 60.0), ("index", 20.0), ("mean", 40.0), ("min", 20.0)])
+def test_grip_names_the_digit_it_reads(run, tmp_path, grip, margin):
+    # Every log's thumb reads the slip grip + 60 gf at lift-off, its index + 20 gf (formulas):
+    # `--grip thumb` returning the index, or the columns swapped, passed every test before.
+    trial_set = formula_set(tmp_path / "set", [(f"t{k}", f"E{k}", 300.0, 0.55, 60.0, 20.0) for k in range(3)])
+    result = run("analyze", trial_set, "--out", tmp_path / "out", "--grip", grip)
+    assert result.exit_code == 0, result.output
+    trials = pd.read_csv(tmp_path / "out" / "trials.csv")
+    assert np.allclose(trials["fn_thumb_gf"], 300.0 / 1.1 + 60.0, atol=0.3)
+    assert np.allclose(trials["fn_index_gf"], 300.0 / 1.1 + 20.0, atol=0.3)
+    assert np.allclose(trials["sm_gf"], margin, atol=0.3)
+
+
+def test_lowest_reaches_the_optimum(run, tmp_path):
+    # Planted margins 10, 14, 14, 16, 18 gf (both digits): `--lowest 2` averages the two lowest
+    # distinct whole-gf margins weighted by their counts, (10 + 2 x 14) / 3 (Table 2's rule by
+    # hand); the lowest 14 (all) give 72 / 5. A hard-coded 14 passed every test before.
+    margins = [10.0, 14.0, 14.0, 16.0, 18.0]
+    trial_set = formula_set(tmp_path / "set", [(f"t{k}", f"E{k}", 300.0, 0.55, m, m) for k, m in enumerate(margins)])
+    for lowest, expected in (("2", 38.0 / 3.0), ("14", 14.4)):
+        result = run("analyze", trial_set, "--out", tmp_path / "out", "--lowest", lowest, "--format", "csv")
+        assert result.exit_code == 0, result.output
+        assert pd.read_csv(tmp_path / "out" / "optimum.csv")["sm_gf"].iloc[0] == pytest.approx(expected, abs=1e-9)
+
+
+def test_a_huge_bootstrap_is_one_line_before_any_work(run, tmp_path):
+    trial_set = small_trial_set(tmp_path / "set")
+    result = run("analyze", trial_set, "--out", tmp_path / "out", "--bootstrap", "1000000000")
+    assert result.exit_code == 1 and not (tmp_path / "out").exists()
+    assert result.stderr.strip() == (
+        "error: bootstrap must be at most 100000 resamples (1000 is usual; the interval's ends are steady "
+        "long before), but got 1000000000"
+    )
+
+
+def test_synth_never_overwrites_a_users_readme(run, tmp_path, monkeypatch):
+    import smds_cli.trials.synth as synth
+
+    few = synth.planted_points().head(1)
+    monkeypatch.setattr(synth, "planted_points", lambda: few)
+    (tmp_path / "demo").mkdir()
+    (tmp_path / "demo" / "README.md").write_text("my notes\n")
+    result = run("synth", tmp_path / "demo", "--rate-hz", "50", "--force")
+    assert result.exit_code == 1 and "was not written by smds synth" in result.stderr
+    assert (tmp_path / "demo" / "README.md").read_text() == "my notes\n"
+    nan = run("synth", tmp_path / "other", "--noise-gf", "nan")
+    assert nan.exit_code == 1 and "noise_gf must be a number from 0 to 1000 gf, but got nan" in nan.stderr
+    assert not (tmp_path / "other").exists()

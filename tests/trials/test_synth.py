@@ -1,6 +1,7 @@
 """The synthetic trial set: deterministic, labelled synthetic, planted from the paper's tables."""
 
 import filecmp
+import re
 
 import numpy as np
 import pandas as pd
@@ -72,3 +73,68 @@ def test_traces_lift_off_with_the_planted_grip_while_the_load_still_rises(shape)
             mean_rate_gfs = 500.0 / (times.liftoff_s - times.load_start_s)
             assert rate_gfs > 0.25 * mean_rate_gfs  # the load still rises at lift-off
         assert times.contact_s < times.load_start_s < times.liftoff_s < times.end_s
+
+
+@pytest.mark.parametrize(
+    ("settings", "message"),
+    [
+        ({"noise_gf": float("nan")}, "noise_gf must be a number from 0 to 1000 gf, but got nan"),
+        ({"noise_gf": float("inf")}, "noise_gf must be a number from 0 to 1000 gf, but got inf"),
+        ({"max_offset_gf": float("nan")}, "max_offset_gf must be a number from 0 to 1000 gf, but got nan"),
+        ({"noise_gf": -1.0}, "noise_gf must be a number from 0 to 1000 gf, but got -1.0"),
+        ({"rate_hz": float("nan")}, "rate_hz must be between 10 and 100000, but got nan"),
+        ({"hold_s": float("nan")}, "hold_s must be positive and finite, but got nan"),
+    ],
+)
+def test_settings_that_would_write_nan_logs_are_refused(settings, message):
+    # `synth --noise-gf nan` wrote 1,400 logs of NaN (nan < 0 is False); now one line, no file.
+    with pytest.raises(InputDataError, match=re.escape(message)):
+        SynthSettings(**settings)
+
+
+@pytest.fixture
+def one_point(monkeypatch):
+    import smds_cli.trials.synth as synth
+
+    monkeypatch.setattr(synth, "planted_points", lambda: planted_points().head(1))
+
+
+def test_only_synths_own_files_are_written(tmp_path, one_point):
+    # A user's README.md (or notes beside it) in the folder is never overwritten, even with
+    # --force; a trial set synth did not write is not replaced either; synth's own set is.
+    folder = tmp_path / "set"
+    folder.mkdir()
+    (folder / "README.md").write_text("my notes\n")
+    with pytest.raises(InputDataError, match=r"README.md: already exists and was not written by smds synth"):
+        synthesize(folder, SynthSettings(rate_hz=50), force=True)
+    assert (folder / "README.md").read_text() == "my notes\n" and sorted(p.name for p in folder.iterdir()) == [
+        "README.md"
+    ]
+    (folder / "README.md").unlink()
+    (folder / "notes.txt").write_text("kept\n")
+    synthesize(folder, SynthSettings(rate_hz=50))
+    synthesize(folder, SynthSettings(rate_hz=50, seed=2), force=True)  # its own files: replaced
+    assert (folder / "notes.txt").read_text() == "kept\n" and "seed 2" in (folder / "trials.csv").read_text()
+    measured = tmp_path / "measured"
+    measured.mkdir()
+    (measured / "trials.csv").write_text("trial_id,subject,weight_gf,cof,repetition,file\n")
+    with pytest.raises(InputDataError, match=r"trials.csv: already exists and was not written by smds synth"):
+        synthesize(measured, SynthSettings(rate_hz=50), force=True)
+
+
+def test_an_interrupted_run_leaves_the_old_set_whole(tmp_path, one_point):
+    # `synth --force` stopped by SIGTERM after 30 logs left 30 new logs beside the old manifest;
+    # the set is staged and moved into place together, so the old set stays as it was. (The CLI
+    # turns SIGTERM into the same unwinding as the KeyboardInterrupt raised here.)
+    folder = tmp_path / "set"
+    synthesize(folder, SynthSettings(rate_hz=50, seed=1))
+    before = {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+    def stop(done: int, total: int) -> None:
+        if done == 30:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        synthesize(folder, SynthSettings(rate_hz=50, seed=2), progress=stop, force=True)
+    assert {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["set"]  # no staging folder left behind
