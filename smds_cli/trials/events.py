@@ -311,15 +311,17 @@ def onset_s(
 
 
 @functools.lru_cache(maxsize=64)
-def _peak_rate_weights(rate_hz: float, window: int) -> tuple[np.ndarray, np.ndarray]:
-    """The interior kernel (convolution order) and the first half window's rows: a quadratic
-    fitted to a window's samples, its slope at each sample (times 1 / dt)."""
+def _peak_rate_weights(rate_hz: float, window: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The interior kernel (convolution order), and for the first half window a quadratic's fit
+    to the window's samples (its coefficients' weights) and the rows that give its slope at each
+    sample: slopes = rows @ (fit @ samples), memory in proportion to the window (the product of
+    the two, a half window by a window, took 15 GB at 1 MHz)."""
     interior = savgol_coeffs(window, PEAK_RATE_ORDER, deriv=1, delta=1.0 / rate_hz, use="conv")
     time_s = np.arange(window) / rate_hz
     vandermonde = np.vander(time_s, PEAK_RATE_ORDER + 1, increasing=True)
     powers = np.vander(time_s[: window // 2], PEAK_RATE_ORDER, increasing=True) * np.arange(1, PEAK_RATE_ORDER + 1)
     slope_rows = np.hstack([np.zeros((window // 2, 1)), powers])  # d/dt of sum c_k t^k
-    return interior, slope_rows @ np.linalg.pinv(vandermonde)
+    return interior, np.linalg.pinv(vandermonde), slope_rows
 
 
 def peak_rate(
@@ -338,12 +340,12 @@ def peak_rate(
     window = min(sg_window(rate_hz), segment.size - (1 - segment.size % 2))  # odd, within the segment
     if window <= PEAK_RATE_ORDER:
         return float("nan"), float("nan")
-    interior, first_rows = _peak_rate_weights(float(f"{rate_hz:.6g}"), window)
+    interior, fit, slope_rows = _peak_rate_weights(float(f"{rate_hz:.6g}"), window)
     rates = np.concatenate(
         (
-            first_rows @ segment[:window],
+            slope_rows @ (fit @ segment[:window]),
             np.convolve(segment, interior, mode="valid"),
-            -(first_rows @ segment[-window:][::-1])[::-1],  # the mirror image: time runs backwards
+            -(slope_rows @ (fit @ segment[-window:][::-1]))[::-1],  # the mirror image: time runs backwards
         )
     )
     peak = int(np.argmax(rates))

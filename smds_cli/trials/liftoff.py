@@ -56,7 +56,17 @@ from smds_cli.errors import TrialRejected
 from smds_cli.trials.baseline import MIN_BASELINE_SAMPLES, baseline_samples, median, noise_sd_gf
 from smds_cli.trials.despiking import despiked
 from smds_cli.trials.local_fit import polynomial_fit
-from smds_cli.trials.sampling import covers, looks_like_milliseconds, median_period_s, window_end, window_ends
+from smds_cli.trials.sampling import (
+    TimeBase,
+    covers,
+    dwell_stops,
+    first_run,
+    looks_like_milliseconds,
+    median_period_s,
+    time_base,
+    window_end,
+    window_ends,
+)
 
 BAND_SD = 5.0
 BAND_SPREAD = 2.0
@@ -100,49 +110,6 @@ class Liftoff:
     def weight_measured_gf(self) -> float:
         """The object's weight as the base cell saw it: rest level minus in-air level."""
         return self.rest_level_gf - self.air_level_gf
-
-
-DWELL_LOOKS = 16  # runs too short to count that are skipped one by one before a scan of the rest
-
-
-def _dwelling(in_band: np.ndarray, dwell, start: int) -> int:
-    """The first index from ``start`` that begins a run in the band long enough to dwell (-1 if none).
-
-    ``dwell``: the samples a run needs (a whole number), or for every sample the end (exclusive)
-    of the run that must begin there (an array: the dwell counted in seconds on the time column,
-    :func:`dwell_stops`). Run by run (argmax stops at the first True), so a trace that enters the
-    band and stays costs a few short looks instead of a pass over the whole log; a band the trace
-    flickers in and out of is scanned at once after ``DWELL_LOOKS`` runs. The stops never fall, so
-    a run too short from its first sample is too short from any later one."""
-    stops = None if np.ndim(dwell) == 0 else np.asarray(dwell)
-    position = start
-    for _ in range(DWELL_LOOKS):
-        rest = in_band[position:]
-        first = int(np.argmax(rest)) if rest.size else 0
-        if not (rest.size and rest[first]):
-            return -1
-        at = position + first
-        stop = at + int(dwell) if stops is None else int(stops[at])
-        if stop > in_band.size:
-            return -1
-        run = in_band[at:stop]
-        if run.all():
-            return at
-        position = at + int(np.argmin(run))  # every start before this sample's is cut short by it
-    counts = np.concatenate(([0], np.cumsum(in_band[position:])))
-    index = np.arange(position, in_band.size)
-    stop = index + int(dwell) if stops is None else stops[position:]
-    inside = stop <= in_band.size
-    full = np.zeros(index.size, dtype=bool)
-    full[inside] = counts[stop[inside] - position] - counts[index[inside] - position] == stop[inside] - index[inside]
-    first = int(np.argmax(full)) if full.size else 0
-    return first + position if full.size and full[first] else -1
-
-
-def dwell_stops(time_s: np.ndarray, period_s: float) -> np.ndarray:
-    """For every sample, the end (exclusive) of a dwell that begins there: the samples within
-    ``DWELL_S`` of it, and at least ``MIN_DWELL_SAMPLES``."""
-    return np.maximum(window_ends(time_s, DWELL_S, period_s), np.arange(time_s.size) + MIN_DWELL_SAMPLES)
 
 
 def _fitter(time_s: np.ndarray, base: np.ndarray):
@@ -275,23 +242,28 @@ def _local_fit(time_s, base, entry, air, drop, noise) -> tuple[float, float, int
     return guess, error_gf / abs(slope), start, stop
 
 
-def _first_air_level(time_s: np.ndarray, base: np.ndarray, after: int, hold_s: float, period_s: float) -> float:
+def _first_air_level(time_s: np.ndarray, base: np.ndarray, after: int, hold_s: float, timing: TimeBase) -> float:
     """Step 3: a low quantile of the base after the baseline, inside any stretch of ``hold_s``
     (half the samples the sparsest such stretch holds, counted on the time column)."""
     rest = base[after:]
-    ends = window_ends(time_s, hold_s, period_s, after)
-    inside = ends < time_s.size
-    fewest = int(np.min(ends[inside] - np.arange(after, time_s.size)[inside])) if inside.any() else rest.size
+    if timing.steady:
+        fewest = window_end(time_s, after, hold_s, timing.period_s) - after
+    else:
+        ends = window_ends(time_s, hold_s, timing.period_s, after)
+        inside = ends < time_s.size
+        fewest = int(np.min(ends[inside] - np.arange(after, time_s.size)[inside])) if inside.any() else rest.size
     rank = min(rest.size - 1, int(0.5 * fewest))
     return float(np.partition(rest, rank)[rank])
 
 
-def _held_samples(time_s, entry: int, hold_s: float, period_s: float, stops: np.ndarray) -> int:
+def _held_samples(time_s, entry: int, hold_s: float, period_s: float, stops) -> int:
     """The end (exclusive) of the in-air hold from ``entry``: ``hold_s`` on the time column (and
-    at least a dwell); ``no_liftoff`` if the log ends before it."""
-    if entry < 0 or not covers(time_s, entry, hold_s, period_s) or stops[entry] > time_s.size:
+    at least a dwell, ``stops`` as :func:`~smds_cli.trials.sampling.dwell_stops`); ``no_liftoff``
+    if the log ends before it."""
+    dwell_stop = entry + stops if np.ndim(stops) == 0 else int(stops[max(entry, 0)])
+    if entry < 0 or not covers(time_s, entry, hold_s, period_s) or dwell_stop > time_s.size:
         raise TrialRejected("no_liftoff", f"the base does not stay at its lowest level for {hold_s:g} s")
-    return max(window_end(time_s, entry, hold_s, period_s), int(stops[entry]))
+    return max(window_end(time_s, entry, hold_s, period_s), dwell_stop)
 
 
 def _plateau(time_s, base, first_air, noise, stops, after, hold_s, period_s) -> tuple[int, float, float, slice]:
@@ -299,7 +271,7 @@ def _plateau(time_s, base, first_air, noise, stops, after, hold_s, period_s) -> 
     the baseline's and the plateau's noise, and at least ``BAND_SPREAD`` times the deviation from
     the level that ``PLATEAU_SHARE`` of the plateau stays within: noise estimates from a few
     samples, or quantised readings, can fall short of what the plateau does) and the hold's samples."""
-    entry = _dwelling(base <= first_air + BAND_SD * noise, stops, after)
+    entry = first_run(base <= first_air + BAND_SD * noise, stops, after)
     hold = slice(entry, _held_samples(time_s, entry, hold_s, period_s, stops))
     held = base[hold]
     air = median(held)
@@ -313,15 +285,15 @@ def _plateau(time_s, base, first_air, noise, stops, after, hold_s, period_s) -> 
             f"the base does not settle after {time_s[entry]:.3f} s: only {share:.0%} of the next "
             f"{hold_s:g} s lie within {band:.2g} gf of its level {air:.1f} gf (no hold)",
         )
-    return max(_dwelling(base <= air + band, stops, after), 1), air, band, hold
+    return max(first_run(base <= air + band, stops, after), 1), air, band, hold
 
 
 def _check_fall_sampled(time_s, base, entry: int, rest: float, air: float, band: float) -> None:
     """A lift-off needs the fall itself: at least ``MIN_FALL_SAMPLES`` samples between the rest
     and in-air bands after the base last read its rest level, or it jumped into the air between
     samples and the lift-off cannot be timed."""
-    at_rest = np.flatnonzero(base[:entry] >= rest - band)
-    last_rest = int(at_rest[-1]) if at_rest.size else 0
+    at_rest = base[:entry][::-1] >= rest - band  # backwards: argmax finds the last sample at rest
+    last_rest = entry - 1 - int(np.argmax(at_rest)) if at_rest.size and at_rest.any() else 0
     between = base[last_rest + 1 : entry]
     falling = np.count_nonzero((between > air + band) & (between < rest - band))
     if falling < MIN_FALL_SAMPLES:
@@ -360,10 +332,12 @@ def detect_liftoff(
     hold_s: float = 0.2,
     despiked_already: bool = False,
     noise_gf: float | None = None,
+    timing: TimeBase | None = None,
 ) -> Liftoff:
     """Find the lift-off (steps 1-6 of the module's docstring); raises TrialRejected if none.
     ``despiked_already``: step 2 was done by the caller (who then counts the spikes);
-    ``noise_gf``: the baseline's noise, if the caller has it already. Times must increase."""
+    ``noise_gf``, ``timing``: the baseline's noise and the time column's :class:`TimeBase`, if
+    the caller has them already. Times must increase."""
     after = baseline_samples(time_s, baseline_s)  # the baseline: the first samples
     problem = _baseline_problem(time_s, after, baseline_s, hold_s)
     if problem:
@@ -371,9 +345,10 @@ def detect_liftoff(
     rest = median(base_gf[:after])
     noise = noise_sd_gf(base_gf[:after]) if noise_gf is None else noise_gf
     base, spikes = (base_gf, 0) if despiked_already else despiked(base_gf, noise)
-    period = median_period_s(time_s)
-    stops = dwell_stops(time_s, period)
-    first_air = _first_air_level(time_s, base, after, hold_s, period)
+    timing = time_base(time_s) if timing is None else timing
+    period = timing.period_s
+    stops = dwell_stops(time_s, timing, DWELL_S, MIN_DWELL_SAMPLES)
+    first_air = _first_air_level(time_s, base, after, hold_s, timing)
     if rest - first_air <= max(MIN_DROP_SD * noise, MIN_DROP_GF):
         raise TrialRejected(
             "no_liftoff",
@@ -382,7 +357,7 @@ def detect_liftoff(
         )
     entry, air, band, hold = _plateau(time_s, base, first_air, noise, stops, after, hold_s, period)
     _check_fall_sampled(time_s, base, entry, rest, air, band)
-    left = _dwelling(base > air + band, stops, entry)
+    left = first_run(base > air + band, stops, entry)
     plateau_stop = left if left > 0 else base.size
     noise = band / BAND_SD
     time, error, start, stop = _local_fit(time_s, base, entry, air, rest - air, noise)

@@ -150,7 +150,8 @@ def _numeric_columns(body: bytes, n_columns: int, wanted: list[int]) -> np.ndarr
             frame = _parse(body, wanted, n_columns, str).apply(pd.to_numeric, errors="coerce")
     except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError) as error:
         raise TrialRejected("unreadable", f"the log is not a readable CSV ({first_line(error)})") from None
-    return frame[wanted].to_numpy(dtype=float)  # by name (the position), in the order asked for
+    data = frame.to_numpy(dtype=float)  # usecols keeps the file's order: put the columns in the order asked for
+    return data if wanted == sorted(wanted) else data[:, np.argsort(np.argsort(wanted))]
 
 
 def _bad_rows(data: np.ndarray) -> np.ndarray | None:
@@ -166,11 +167,28 @@ def _bad_rows(data: np.ndarray) -> np.ndarray | None:
         return ~(np.abs(data) <= limits).all(axis=1)  # NaN compares False: bad
 
 
+def _checked_fast(arrays: list[np.ndarray]) -> bool:
+    """Whether four float64 series of one length are all good, without a copy: every value
+    within its bound (NaN fails every comparison) and time strictly increasing."""
+    if any(a.dtype != np.float64 or a.ndim != 1 or a.size != arrays[0].size for a in arrays) or not arrays[0].size:
+        return False
+    for values, bound in zip(arrays, (MAX_TIME_S, MAX_READING_GF, MAX_READING_GF, MAX_READING_GF)):
+        if not (-bound <= float(values.min()) and float(values.max()) <= bound):
+            return False
+    return bool(np.greater(arrays[0][1:], arrays[0][:-1]).all())
+
+
 def usable_log(log: TrialLog) -> TrialLog:
     """The log as the analysis takes it, from any reader: four 1-D float64 arrays of one length,
     rows with a missing, non-finite or impossible value dropped and counted (more than 1 % of them
     rejects the trial, ``bad_rows``), and time strictly increasing (``bad_time``)."""
     arrays = [np.asarray(a) for a in (log.time_s, log.grip_thumb_gf, log.grip_index_gf, log.base_gf)]
+    if _checked_fast(arrays):  # the usual log: nothing to drop, nothing to copy
+        return (
+            log
+            if all(a is b for a, b in zip(arrays, (log.time_s, log.grip_thumb_gf)))
+            else TrialLog(*arrays, log.dropped_rows)
+        )
     if any(a.ndim != 1 for a in arrays) or len({a.size for a in arrays}) > 1:
         shapes = ", ".join(str(a.shape) for a in arrays)
         raise TrialRejected("bad_rows", f"the log's channels are not four series of one length (shapes {shapes})")
@@ -196,8 +214,6 @@ def usable_log(log: TrialLog) -> TrialLog:
         raise TrialRejected(
             "bad_time", f"time_s does not strictly increase (at {time_s[row + 1]:g} s after {time_s[row]:g} s)"
         )
-    if not dropped and all(a.dtype == np.float64 and a.flags.c_contiguous for a in arrays):
-        return log
     time_s, *forces = data.T.copy()  # each channel contiguous
     return TrialLog(time_s, *forces, log.dropped_rows + dropped)
 

@@ -23,7 +23,7 @@ from smds_cli.trials.local_fit import read_window, value_at
 from smds_cli.trials.logs import TrialLog, usable_log
 from smds_cli.trials.margins import safety_margin_gf, safety_margin_pct, slip_grip_force_gf
 from smds_cli.trials.optimum import OptimumOptions
-from smds_cli.trials.sampling import Gap, gaps, is_uneven, on_uniform_grid, overlapping
+from smds_cli.trials.sampling import Gap, gaps, on_uniform_grid, overlapping, rate_problem, time_base
 
 GripChoice = Literal["thumb", "index", "mean", "min"]
 WeightSource = Literal["nominal", "measured"]
@@ -246,10 +246,10 @@ def _gap_warning(elsewhere: list[Gap]) -> str:
     )
 
 
-def _liftoff(log: TrialLog, clean: np.ndarray, options: AnalysisOptions, noise: dict, found: list[Gap]) -> Liftoff:
+def _liftoff(log: TrialLog, clean: np.ndarray, options: AnalysisOptions, noise: dict, timing, found) -> Liftoff:
     """:func:`detect_liftoff` on the despiked base; a rejection names the log's gaps, if any."""
     try:
-        return detect_liftoff(log.time_s, clean[2], options.baseline_s, options.hold_s, True, noise["base"])
+        return detect_liftoff(log.time_s, clean[2], options.baseline_s, options.hold_s, True, noise["base"], timing)
     except TrialRejected as rejected:
         if not found:
             raise
@@ -285,13 +285,16 @@ def measure_trial(
     5. The events (contacts, load start, phases, peak rates), F_nm / W and the static hold.
     """
     log = usable_log(log)
+    timing = time_base(log.time_s)
+    if rate_problem(timing):
+        raise TrialRejected("bad_time", rate_problem(timing))
     baseline = baseline_samples(log.time_s, options.baseline_s)
     channels = np.vstack([log.grip_thumb_gf, log.grip_index_gf, log.base_gf])
     noise = _channel_noise(channels, baseline, options.baseline_s)
     warnings = [f"dropped rows: {log.dropped_rows} unreadable row(s) dropped"] if log.dropped_rows else []
-    found = gaps(log.time_s)
+    found = gaps(log.time_s, timing)
     clean, tares = _clean_channels(channels, baseline, noise, warnings)
-    liftoff = _liftoff(log, clean, options, noise, found)
+    liftoff = _liftoff(log, clean, options, noise, timing, found)
     measured = liftoff.weight_measured_gf
     error_gf = _level_error_gf(liftoff.noise_gf, baseline, liftoff.hold_stop - liftoff.hold_start)
     _weight_check(measured, error_gf, weight_gf, options.weight_tolerance, warnings)
@@ -311,7 +314,7 @@ def measure_trial(
         status, reason = plausibility(margin, grip["fn_error_gf"], grip["fn_liftoff_gf"], slip, options.resolution_gf)
         values.update(fn_liftoff_gf=grip["fn_liftoff_gf"], sm_gf=margin, sm_error_gf=grip["fn_error_gf"])
         values["sm_pct"] = float(safety_margin_pct(margin, weight, cof))
-    values.update(timing_events(on_uniform_grid(forces) if is_uneven(log.time_s) else forces))
+    values.update(timing_events(on_uniform_grid(forces) if timing.uneven else forces))
     hold, hold_window_s = _hold_grip(forces, tares, options.hold_s, options.limit_gf, warnings)
     values.update(grip_load_ratio=values["fn_liftoff_gf"] / measured, hold_grip_gf=hold, hold_sm_gf=hold - slip)
     values.update(status=status, reason=reason, warnings="; ".join(w for w in warnings if w))

@@ -8,6 +8,7 @@ from hypothesis import settings as hypothesis_settings
 from hypothesis import strategies as st
 from scipy.signal import savgol_filter
 
+from smds_cli.errors import TrialRejected
 from smds_cli.trials.baseline import noise_sd_gf
 from smds_cli.trials.events import (
     MAX_RISES,
@@ -221,3 +222,29 @@ def test_earliest_rise_follows_its_rule(segments, crossing, expected, why):
     # Truth: the rule as the docstring states it, on arrays where each step is visible by eye.
     rate, force = rise_case(segments)
     assert earliest_rise(rate, force, crossing, 10, 1.0, 0.1) == expected, why
+
+
+def test_peak_rates_at_a_high_rate_take_memory_in_proportion_to_the_window():
+    # At 100 kHz the rate window is 6,201 samples; the one-sided ends once took a half window by
+    # a window matrix (154 MB here, 15 GB at 1 MHz). Truth: a ramp of 750 gf/s, its rate.
+    import tracemalloc
+
+    time_s = np.arange(30_000) / 100_000.0
+    force = 750.0 * time_s
+    tracemalloc.start()
+    try:
+        rate, _ = peak_rate(force, time_s, 100_000.0, 0.0, time_s[-1])
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert rate == pytest.approx(750.0, rel=1e-6) and peak < 20 * 2**20
+
+
+def test_a_log_faster_than_100_khz_is_refused_before_any_work():
+    # 1 us steps (a time column in microseconds read as seconds looks so): bad_time, its reason.
+    time_s = np.arange(500_000) * 1e-6
+    flat = np.zeros(time_s.size)
+    with pytest.raises(TrialRejected) as rejected:
+        analyse_log(TrialLog(time_s, flat, flat, flat + 300.0, 0), 300.0, 0.55)
+    assert rejected.value.status == "bad_time"
+    assert rejected.value.reason.startswith("time_s steps by a median of 1e-06 s (1e+06 Hz), faster than the 100000 Hz")

@@ -9,7 +9,7 @@ from hypothesis import settings as hypothesis_settings
 from hypothesis import strategies as st
 
 from smds_cli.errors import TrialRejected
-from smds_cli.trials.liftoff import _dwelling, _fit_choice, _fitter, _window_counts, detect_liftoff
+from smds_cli.trials.liftoff import _fit_choice, _fitter, _window_counts, detect_liftoff
 
 from .shapes import LOAD_KINDS, Profile, Trace, random_trace, sample
 
@@ -120,43 +120,6 @@ def test_no_liftoff_and_no_baseline():
     with pytest.raises(TrialRejected) as rejected:
         detect_liftoff(time_s, np.where(time_s < 0.5, 300.0, 300.0 - 200.0 * (time_s - 0.5)))
     assert rejected.value.status == "no_liftoff"
-
-
-def first_full_run(band: np.ndarray, dwell: int, start: int) -> int:
-    """The definition: the first start from ``start`` whose next ``dwell`` samples are all in."""
-    return next((i for i in range(start, band.size - dwell + 1) if band[i : i + dwell].all()), -1)
-
-
-def test_dwelling_is_the_definition_on_every_short_band():
-    # Truth: first_full_run, on every band of up to 9 samples, every dwell and start.
-    for size in range(10):
-        for bits in range(2**size):
-            band = np.array([(bits >> k) & 1 for k in range(size)], dtype=bool)
-            for dwell in range(1, size + 2):
-                for start in range(size + 2):
-                    assert _dwelling(band, dwell, start) == first_full_run(band, dwell, start)
-
-
-@hypothesis_settings(max_examples=200)
-@given(
-    in_band=st.lists(st.booleans(), min_size=1, max_size=80),
-    runs=st.lists(st.integers(0, 79), max_size=3),
-    dwell=st.integers(1, 12),
-    where=st.floats(0.0, 1.0),
-)
-def test_dwelling_finds_the_first_run_long_enough(in_band, runs, dwell, where):
-    # Truth: the definition, every start tried in turn; long runs too, not only coin flips.
-    band = np.array(in_band, dtype=bool)
-    for at in runs:
-        band[at : at + 2 * dwell] = True
-    start = int(where * band.size)
-    assert _dwelling(band, dwell, start) == first_full_run(band, dwell, start)
-
-
-def test_dwelling_in_a_band_that_flickers_falls_back_to_one_scan():
-    # Truth: the definition; 40 runs of two samples before the first of ten.
-    band = np.array([True, True, False] * 40 + [True] * 10 + [False] * 5)
-    assert _dwelling(band, 10, 0) == 120 and _dwelling(band, 11, 0) == -1
 
 
 def test_window_counts_are_the_exact_floors_of_the_log_spaced_lengths():
