@@ -9,6 +9,7 @@ The trial set is generated first (smds synth, seed 1) into a temporary folder.
 from __future__ import annotations
 
 import argparse
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -24,6 +25,7 @@ def main() -> None:
     parser.add_argument("--rate-hz", type=float, default=1000.0)
     parser.add_argument("--keep", type=Path, help="generate into this folder and keep it")
     args = parser.parse_args()
+    load_before = os.getloadavg()[0]  # the machine may be shared: a ratio means little under load
     with tempfile.TemporaryDirectory() as temporary:
         folder = args.keep or Path(temporary) / "demo"
         start = time.perf_counter()
@@ -48,6 +50,7 @@ def main() -> None:
     print(f"smds analysis, {jobs} process(es):    {analysis:6.2f} s  ({megabytes / analysis:6.1f} MB/s)")
     print(f"smds analysis, one process:         {serial:6.2f} s  ({megabytes / serial:6.1f} MB/s)")
     print(f"analysis / plain read: {analysis / plain:.2f} ({serial / plain:.2f} in one process); by status: {counts}")
+    print(f"load average (1 min) {load_before:.2f} before, {os.getloadavg()[0]:.2f} after, on {os.cpu_count()} cores")
 
 
 if __name__ == "__main__":

@@ -113,10 +113,14 @@ def _after_comments(raw: bytes) -> bytes:
 
 def _header_columns(body: bytes) -> tuple[str, list[str]]:
     """The header line and its column names, read as CSV (a quoted name may hold a comma)."""
-    header = body.split(b"\n", 1)[0].decode("utf-8", errors="replace").strip()
+    first = body.split(b"\n", 1)[0].split(b"\r", 1)[0]  # a lone '\r' ends a line too, as pandas reads it
+    header = first.decode("utf-8", errors="replace").strip()
     if header.count('"') % 2:
         raise TrialRejected("bad_columns", f"the log's header has an unclosed quote ({_header_found(header)})")
-    return header, [column.strip() for column in next(csv.reader([header]), [])]
+    try:
+        return header, [column.strip() for column in next(csv.reader([header]), [])]
+    except csv.Error as error:
+        raise TrialRejected("bad_columns", f"the log's header is not CSV ({error}; {_header_found(header)})") from None
 
 
 def _parse(body: bytes, wanted: list[int], n_columns: int, dtype) -> pd.DataFrame:

@@ -74,6 +74,8 @@ def test_one_bad_row_in_a_hundred_is_dropped_and_counted(tmp_path):
         (LOG.replace(",", "\t").encode(), "bad_columns", "this one is separated by tabs"),
         (b"time_s,grip_thumb_gf,grip_index_gf,base_gf\n0,1,2,3,4,5\n0.1,1,2\n", "bad_rows", "1 of 2 rows"),
         (b"\x00\x01\x02" * 50, "bad_columns", "no time_s column"),
+        (b"\x00\r" + LOG.encode(), "bad_columns", "no time_s column"),  # csv.Error escaped here (a '\r' line end)
+        (LOG.replace("\n", "\r").encode(), None, "lone '\\r' line ends"),
     ],
 )
 def test_odd_files_cost_their_rows_or_say_what_they_hold(tmp_path, content, status, reason):
@@ -81,7 +83,9 @@ def test_odd_files_cost_their_rows_or_say_what_they_hold(tmp_path, content, stat
     path.write_bytes(content)
     if status is None:
         log = read_log(path)
-        assert log.dropped_rows == 1 and log.time_s.size == 199, reason
+        dropped = 1 if "non-UTF-8" in reason else 0  # the rows written: 200, one with the bad byte
+        assert (log.dropped_rows, log.time_s.size) == (dropped, 200 - dropped), reason
+        assert log.base_gf[:3].tolist() == [300.0, 299.0, 298.0]
         return
     with pytest.raises(TrialRejected) as rejected:
         read_log(path)
