@@ -220,20 +220,24 @@ def _grip_at_liftoff(forces: Forces, liftoff: Liftoff, noise: dict, grip: GripCh
 
 
 def _gap_rejection(found: list[Gap], time_s: np.ndarray, liftoff: Liftoff, read: tuple[int, int]) -> list[Gap]:
-    """A gap across the lift-off (its fit and the samples the grips are read from) or the in-air
-    hold after it (where the in-air level, and the lift itself, are shown) rejects the trial
-    (``gap``): what the cells did in it is unknown. Returns the gaps elsewhere, to be warned of."""
-    reading = (float(time_s[min(liftoff.fit_start, read[0])]), float(time_s[max(liftoff.fit_stop, read[1]) - 1]))
-    hold = (float(time_s[liftoff.hold_start]), float(time_s[liftoff.hold_stop - 1]))
-    for where, (start, end) in (("the lift-off (its fit and the grips' reading)", reading), ("the in-air hold", hold)):
-        across = overlapping(found, start, end)
-        if across:
-            raise TrialRejected(
-                "gap",
-                f"time_s has a gap across {where}, {start:.4g}-{end:.4g} s: {across[0].describe()}; what "
-                "the cells did in it is unknown, so the margin cannot be read",
-            )
-    return [gap for gap in found if gap.end_s <= reading[0] or gap.start_s >= hold[1]]
+    """A gap from the lift-off's fit (or the first sample the grips are read from) to the end of
+    the in-air hold after it (where the in-air level, and the lift itself, are shown), the dwell
+    in between, rejects the trial (``gap``): what the cells did in it is unknown. Returns the
+    gaps elsewhere, to be warned of."""
+    start = float(time_s[min(liftoff.fit_start, read[0])])
+    reading_end = float(time_s[max(liftoff.fit_stop, read[1]) - 1])
+    end = max(reading_end, float(time_s[liftoff.hold_stop - 1]))
+    across = overlapping(found, start, end)
+    if across:
+        where = (
+            "the lift-off (its fit and the grips' reading)" if across[0].start_s < reading_end else "the in-air hold"
+        )
+        raise TrialRejected(
+            "gap",
+            f"time_s has a gap across {where}, within {start:.4g}-{end:.4g} s: {across[0].describe()}; what "
+            "the cells did in it is unknown, so the margin cannot be read",
+        )
+    return found
 
 
 def _gap_warning(elsewhere: list[Gap]) -> str:

@@ -446,3 +446,36 @@ def test_a_log_from_any_reader_is_checked(change, status, reason):
     with pytest.raises(TrialRejected) as rejected:
         analyse_log(moved, 300.0, 0.55)
     assert rejected.value.status == status and reason in rejected.value.reason
+
+
+@pytest.mark.parametrize("offset_ms", range(-60, 301, 15))
+def test_no_gap_is_silent(offset_ms):
+    # A 6 ms gap (6 sample periods at 1 kHz) placed anywhere from 60 ms before the formula's
+    # lift-off to 300 ms after it: the trial is rejected for it (across the fit, the grips'
+    # reading, the dwell or the 0.2 s hold) or warned of, never analysed as if it were not there;
+    # and within 20 ms of lift-off to 0.2 s after it, it is a rejection.
+    trace = minjerk_trace(300.0, 0.55, 40.0)
+    start = trace.liftoff_s + offset_ms / 1000.0
+    log = without(sample(trace, 1000, 2.0, 0.5, seed=1), start, start + 0.0055)
+    try:
+        result = analyse_log(log, 300.0, 0.55)
+    except TrialRejected as rejected:
+        assert rejected.status == "gap" and "no samples from" in rejected.reason
+        return
+    assert "gap: 1 gap(s) in time_s away from the lift-off and its hold" in result["warnings"]
+    assert not -20 <= offset_ms <= 190, "a gap at the lift-off or in its hold passed"
+
+
+def test_a_gap_between_the_grips_reading_and_the_hold_is_no_hole():
+    # The in-air level creeps down 2 gf/s, so the hold's first sample comes 32 ms after the last
+    # the grips are read from; a gap 33-38.5 ms after the formula's lift-off (no samples from
+    # 1.004 s to 1.011 s) fell between the two windows checked and went unsaid. Truth: the
+    # gap's times, cut here inside the 0.2 s hold.
+    trace = minjerk_trace(300.0, 0.55, 40.0)
+    log = sample(trace, 1000, 1.5, 0.2, seed=1)
+    base = log.base_gf - np.where(log.time_s > trace.liftoff_s, 2.0 * (log.time_s - trace.liftoff_s), 0.0)
+    crept = TrialLog(log.time_s, log.grip_thumb_gf, log.grip_index_gf, base, 0)
+    assert analyse_log(crept, 300.0, 0.55)["status"] == "ok"
+    gapped = without(crept, trace.liftoff_s + 0.033, trace.liftoff_s + 0.0385)
+    with pytest.raises(TrialRejected, match="time_s has a gap across the in-air hold, .*no samples from 1.004 s to 1.011 s"):
+        analyse_log(gapped, 300.0, 0.55)
