@@ -9,8 +9,8 @@ rates all pass), only that the fall is smooth over the last stretch before lift-
    the baseline's :func:`~smds_cli.trials.baseline.noise_sd_gf`.
 2. Spikes: a sample more than ``SPIKE_SD`` sigma (at least ``SPIKE_MIN_GF``) from the median of
    its five neighbours is replaced by that median and counted (:mod:`smds_cli.trials.despiking`).
-3. A first in-air level: a low quantile of the base, half the share of the log a ``hold_s``
-   plateau takes, so that it lies inside any plateau that long, wherever it is.
+3. A first in-air level: a low quantile of the base, half the samples the sparsest ``hold_s``
+   stretch holds, so that it lies inside any plateau that long, wherever it is.
 4. Lift-off sample: the first sample after the baseline at or below in-air + ``BAND_SD`` sigma
    (the band) that stays there for a dwell of ``DWELL_S`` (at least ``MIN_DWELL_SAMPLES``), so a
    glitch into the band cannot trigger it.
@@ -18,7 +18,13 @@ rates all pass), only that the fall is smooth over the last stretch before lift-
    end of the log: the object may be put down again). The band becomes ``BAND_SD`` times the
    larger of the baseline's and the plateau's noise, and at least ``BAND_SPREAD`` times the
    deviation ``PLATEAU_SHARE`` of the plateau stays within; less of the plateau in the band than
-   that is no hold (``no_liftoff``). Step 4 is repeated with this level and band.
+   that is no hold (``no_liftoff``), and so is a fall with fewer than ``MIN_FALL_SAMPLES``
+   samples between the rest and in-air bands (the base jumped into the air between samples).
+   Step 4 is repeated with this level and band.
+
+Every stretch of time (the baseline, the dwell, the hold, the fit's windows) is counted in
+seconds on the time column (:mod:`smds_cli.trials.sampling`), never in samples at a mean rate,
+so a log may change rate; gaps in it are judged by the trial (:mod:`smds_cli.trials.trial`).
 6. Local fit: a polynomial (degree 1 to 3) in time through the samples just before the crossing;
    lift-off is where it meets the in-air level. Window and degree (:func:`_fit_choice`): a
    quartic over the fall's last part (below ``PILOT_SHARE`` of the drop, at most ``MAX_FIT_S``)

@@ -1,10 +1,11 @@
 """One trial's log to its lift-off, grip force and safety margin (eq. 5, eq. 7), its status, and
 the standard grip-lift events (:mod:`smds_cli.trials.events`).
 
-A trial's status says whether its margin can be used: ``ok``; ``saturated`` (a grip cell at its
-limit before lift-off: the margin is unknown, the point becomes OL); ``implausible`` (a margin
-below zero beyond its measurement error, which no real lift-off can have: the object would
-slip); or a rejection (``no_baseline``, ``no_liftoff`` and the log reader's statuses).
+A trial's status says whether its margin can be used: ``ok``; ``saturated`` (either grip cell,
+despiked, at its limit before lift-off or among the samples F_nm is read from: the margin is
+unknown, the point becomes OL); ``implausible`` (a margin below zero beyond its measurement
+error, which no real lift-off can have: the object would slip); or a rejection (``no_baseline``,
+``no_liftoff``, ``gap``, ``bad_time`` for a rate past 100 kHz, and the log reader's statuses).
 """
 
 from __future__ import annotations
@@ -280,10 +281,14 @@ def measure_trial(
 ) -> TrialMeasures:
     """One trial's lift-off, grip force, margin and events; raises TrialRejected.
 
-    1. The baseline must be quiet on every channel; the lift-off comes from the base cell
+    1. The log's checks (:func:`~smds_cli.trials.logs.usable_log`) and its time base; the
+       baseline must be quiet on every channel; the lift-off comes from the base cell
        (:mod:`smds_cli.trials.liftoff`); a base that fell well short of the weight is no lift.
-    2. Tare and despike the grip cells; read each at lift-off (F_nm from ``grip``).
-    3. A grip reading at the limit before lift-off makes the trial ``saturated``.
+    2. Despike and tare the cells; read each grip at lift-off (F_nm from ``grip``); a gap from
+       the lift-off's fit to the end of its hold rejects the trial (``gap``), one elsewhere is
+       warned of.
+    3. A despiked grip reading at the limit before lift-off or among the samples F_nm is read
+       from makes the trial ``saturated``.
     4. Sm = F_nm - W / (2 mu) (eq. 5) with the nominal or measured W, Sm% (eq. 7), and its
        error; a margin below zero beyond that error is ``implausible``.
     5. The events (contacts, load start, phases, peak rates), F_nm / W and the static hold.
