@@ -248,3 +248,11 @@ def test_a_log_faster_than_100_khz_is_refused_before_any_work():
         analyse_log(TrialLog(time_s, flat, flat, flat + 300.0, 0), 300.0, 0.55)
     assert rejected.value.status == "bad_time"
     assert rejected.value.reason.startswith("time_s steps by a median of 1e-06 s (1e+06 Hz), faster than the 100000 Hz")
+
+
+def test_the_reference_is_the_last_sample_below_a_quarter_of_the_peak():
+    # The published rule's step 1 (WAY-EEG-GAL's event code), by hand: the peak 100 gf at index
+    # 9; the last sample before it under 25 gf is index 5 (20 gf; 30 and 45 gf come after).
+    force = np.array([0.0, 0.0, 0.0, 5.0, 30.0, 20.0, 30.0, 45.0, 80.0, 100.0, 90.0])
+    assert reference_index(force, 3, force.size) == (5, 100.0)
+    assert reference_index(np.zeros(8), 3, 8) == (-1, 0.0)  # a force that never rises

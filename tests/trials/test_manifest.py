@@ -151,3 +151,10 @@ def test_two_rows_naming_one_log_are_the_second_rows_problem(tmp_path):
         "row 3, column file: 'logs/a.csv' is the log of row 2 too (one log is one trial's recording)"
     )
     assert "is the log of row 2 too" in manifest.problems[3]
+
+
+def test_the_largest_weight_and_cof_are_taken(tmp_path):
+    # README: weights in (0, 1e6] gf and CoFs in (0, 2]: the upper ends are inside.
+    manifest = read_manifest(write_set(tmp_path, "a,E1,1e6,2,1,a.csv\nb,E1,300,0.5,1,b.csv\n"))
+    assert manifest.problems == {} and manifest.table["weight_gf"].tolist() == [1e6, 300.0]
+    assert manifest.table["cof"].tolist() == [2.0, 0.5]

@@ -20,6 +20,7 @@ from .shapes import (
     parallel_trace,
     random_trace,
     sample,
+    smooth_step,
     truths,
 )
 
@@ -477,5 +478,50 @@ def test_a_gap_between_the_grips_reading_and_the_hold_is_no_hole():
     crept = TrialLog(log.time_s, log.grip_thumb_gf, log.grip_index_gf, base, 0)
     assert analyse_log(crept, 300.0, 0.55)["status"] == "ok"
     gapped = without(crept, trace.liftoff_s + 0.033, trace.liftoff_s + 0.0385)
-    with pytest.raises(TrialRejected, match="time_s has a gap across the in-air hold, .*no samples from 1.004 s to 1.011 s"):
+    with pytest.raises(
+        TrialRejected, match="time_s has a gap across the in-air hold, .*no samples from 1.004 s to 1.011 s"
+    ):
         analyse_log(gapped, 300.0, 0.55)
+
+
+def test_the_margins_error_carries_the_timing_error_times_the_grips_rate():
+    # README: F_nm's error is its fit's plus the lift-off's timing error times the grip's rate
+    # there. At CoF 0.14 with 1 gf of noise the grip rises at lift-off at the formula's rate
+    # (thousands of gf/s), so that term alone exceeds what the grip's own fit contributes: the
+    # stated error is at least the formula's rate times the stated timing error. Truth: the
+    # formulas' grip rate at their lift-off (shapes.Profile.rate).
+    rng = np.random.default_rng(14)
+    for k in range(4):
+        trace = parallel_trace(rng, 500.0, 0.14, 60.0)
+        result = analyse_log(sample(trace, 1000, trace.liftoff_s + 0.6, 1.0, seed=k), 500.0, 0.14)
+        rate = 0.5 * abs(float(trace.thumb.rate(trace.liftoff_s)) + float(trace.index.rate(trace.liftoff_s)))
+        assert result["sm_error_gf"] >= 0.95 * rate * result["liftoff_error_s"] / np.sqrt(2.0)
+
+
+def test_the_static_hold_ends_before_the_put_down():
+    # The grip relaxes by 20 gf over the last 0.1 s before the object is put down: the static
+    # hold (the last 0.2 s of the plateau, ending 0.1 s before the put-down) excludes that, so its
+    # mean is the levelled-off grip. Truth: the formulas' grip, flat over the hold window.
+    load = Profile("minjerk", 0.45, 0.8, 1.3 * 300.0)
+    liftoff_s = load.when(300.0)
+    grip = grip_scaled(Profile("minjerk", 0.40, (liftoff_s - 0.40) / 0.9, 1.0), liftoff_s, 300.0 / 1.1 + 40.0)
+    putdown_s = liftoff_s + 0.8
+    log = sample(Trace(load, grip, grip, 300.0, putdown_s=putdown_s), 1000, putdown_s + 0.4, 0.2, seed=3)
+    relax = 20.0 * smooth_step(log.time_s, putdown_s - 0.1, 0.1)
+    moved = TrialLog(log.time_s, log.grip_thumb_gf - relax, log.grip_index_gf - relax, log.base_gf, 0)
+    result = analyse_log(moved, 300.0, 0.55)
+    held = float(grip.amplitude_gf)  # the grip has levelled off at its amplitude by then
+    assert result["status"] == "ok" and result["hold_grip_gf"] == pytest.approx(held, abs=0.3)
+
+
+def test_the_measured_weights_error_is_that_of_two_medians():
+    # Truth: simulation. The measured weight is the rest level's median (n1 samples) minus the
+    # in-air level's (n2): over 4,000 draws of Gaussian noise its standard deviation is that of
+    # the difference of two medians, which _level_error_gf states (each sqrt(pi / 2) sigma /
+    # sqrt(n)), within 5 %; the rest level's term counts (n1 = 25 of n2 = 200 here).
+    from smds_cli.trials.trial import _level_error_gf
+
+    rng = np.random.default_rng(6)
+    rest = np.median(rng.normal(0.0, 2.0, (4000, 25)), axis=1)
+    air = np.median(rng.normal(0.0, 2.0, (4000, 200)), axis=1)
+    assert _level_error_gf(2.0, 25, 200) == pytest.approx(float(np.std(rest - air)), rel=0.05)
