@@ -525,3 +525,19 @@ def test_the_measured_weights_error_is_that_of_two_medians():
     rest = np.median(rng.normal(0.0, 2.0, (4000, 25)), axis=1)
     air = np.median(rng.normal(0.0, 2.0, (4000, 200)), axis=1)
     assert _level_error_gf(2.0, 25, 200) == pytest.approx(float(np.std(rest - air)), rel=0.05)
+
+
+def test_a_gap_inside_the_liftoffs_fit_rejects_even_before_the_grips_reading():
+    # With 2 gf of noise the lift-off is fitted through a long stretch of the fall (the window
+    # follows the noise); a 4 ms gap 100 ms before lift-off, well before the 25 ms the grips are
+    # read from, lies inside that stretch (detect_liftoff's own fit window on the gapped base
+    # says so), so the fit spans a hole: a rejection. Truth: the gap's time, cut here.
+    from smds_cli.trials.liftoff import detect_liftoff
+
+    trace = minjerk_trace(300.0, 0.55, 40.0)
+    at = trace.liftoff_s - 0.1
+    log = without(sample(trace, 1000, 2.0, 2.0, seed=5), at, at + 0.0042)
+    fit = detect_liftoff(log.time_s, log.base_gf)
+    assert log.time_s[fit.fit_start] < at and fit.time_s - 0.025 > at + 0.005
+    with pytest.raises(TrialRejected, match="a gap across the lift-off"):
+        analyse_log(log, 300.0, 0.55)
