@@ -118,9 +118,9 @@ def fis_export(
     real = "float" if single else "double"
     if to is ExportChoice.lut:
         with progress_bar("choosing the lookup table's grid (refinements)") as update:
-            done = export_system(system, out, "lut", real, max_error, console_inputs(system_file), update)
+            done = export_system(system, out, "lut", real, max_error, console_inputs(system_file), update, "--out")
     else:
-        done = export_system(system, out, "c", real, None, console_inputs(system_file))
+        done = export_system(system, out, "c", real, None, console_inputs(system_file), option="--out")
     for path in done.paths:
         consoles.err.print(f"wrote {path}", markup=False)
     if done.table is not None:

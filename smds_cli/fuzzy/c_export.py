@@ -161,12 +161,15 @@ def c_files(system: FuzzySystem, header_name: str, real: str = "double") -> tupl
     """The (.h, .c) texts of ``system`` as C99 with ``real`` numbers (double or float)."""
     ct = CType(real)  # type: ignore[arg-type]
     tables, blocks = output_blocks(system, ct)
+    # Only what an output reads (a system without rules reads neither): no unused variables.
+    strengths = _strength_lines(system, ct) if any("strength[" in line for line in blocks) else []
+    degrees = _degree_lines(system, ct) if any("degree[" in line for line in strengths) else []
     body = [
         f"int smds_evaluate(const {ct.real} *inputs, {ct.real} *outputs)",
         "{",
         *input_checks(system, ct, clip=False),
-        *_degree_lines(system, ct),
-        *_strength_lines(system, ct),
+        *degrees,
+        *strengths,
         *blocks,
         "    return status;",
         "}",

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from smds_cli.fuzzy.c_source import CType
+from smds_cli.fuzzy.c_source import CType, comment_text
 from smds_cli.fuzzy.system import FuzzySystem
 
 PASS_AGGREGATE = """        for (k = lo; k < hi; ++k) {{
@@ -58,8 +58,8 @@ def _mamdani_tables(system: FuzzySystem, o: int, ct: CType) -> tuple[str, int]:
     where = f"output {system.outputs[o].name!r}"
     n = len(plan.group_rules)
     lines = [
-        f"/* output {o} ({system.outputs[o].name}): its {system.points} samples, its sets' distinct sampled rows, and"
-        " each implied set's row and first and past-last sample where it is above 0 */",
+        f"/* output {o} ({comment_text(system.outputs[o].name)}): its {system.points} samples, its sets' distinct "
+        "sampled rows, and each implied set's row and first and past-last sample where it is above 0 */",
         f"static const {ct.real} smds_x{o}[{system.points}] = {ct.numbers(plan.sample_x, where)};",
         f"static const {ct.real} smds_rows{o}[{max(1, len(rows))}][{system.points}] = {{",
         ",\n".join(ct.numbers(row, where) for row in rows) if len(rows) else ct.numbers(np.zeros(system.points)),
@@ -97,7 +97,7 @@ def _mamdani_block(system: FuzzySystem, o: int, ct: CType, n_sets: int) -> list[
         return PASS_AGGREGATE.format(t=t, zero=zero, implied=implied, aggregated=aggregated, use=" " * 12 + use)
 
     lines = [
-        f"    {{ /* output {o}: {system.outputs[o].name} */",
+        f"    {{ /* output {o}: {comment_text(system.outputs[o].name)} */",
         f"        {t} w[{n_sets}];",
         f"        int set[{n_sets}];",
         f"        int active = 0, lo = {system.points}, hi = 0, k, a;",
@@ -137,7 +137,7 @@ def _sugeno_block(system: FuzzySystem, o: int, ct: CType) -> list[str]:
         weighted = f"{weighted} + strength[{r}] * {level}" if weighted != zero else f"strength[{r}] * {level}"
     value = "weighted / total" if system.defuzzification == "wtaver" else "weighted"
     return [
-        f"    {{ /* output {o}: {system.outputs[o].name} */",
+        f"    {{ /* output {o}: {comment_text(system.outputs[o].name)} */",
         f"        const {ct.real} weighted = {weighted};",
         f"        outputs[{o}] = total > {zero} ? {value} : NAN;",
         f"        if (total == {zero}) {{ outputs[{o}] = {ct.number(plan.midpoint)}; status |= SMDS_NO_RULE_FIRED; }}",

@@ -70,8 +70,9 @@ def guard_name(header_name: str) -> str:
 
 
 def comment_text(text: str) -> str:
-    """Text safe inside a C comment (no comment end, no trigraph-like sequences)."""
-    return text.replace("*/", "* /").replace("??", "? ?")
+    """Text safe inside a C comment: no comment end or start (``-Wcomment``), and no two
+    question marks in a row (C99 reads ``??/`` as a backslash)."""
+    return re.sub(r"\?(?=\?)", "? ", text.replace("*/", "* /").replace("/*", "/ *"))
 
 
 def _variable_lines(system: FuzzySystem, ctype: CType) -> list[str]:

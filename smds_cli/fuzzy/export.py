@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Literal
 
 from smds_cli.errors import OutputError, SystemDefinitionError
-from smds_cli.files import check_output_file, write_texts_together
+from smds_cli.files import check_output_file, check_output_folder, write_texts_together
 from smds_cli.fuzzy.c_export import c_files
 from smds_cli.fuzzy.c_source import REALS
 from smds_cli.fuzzy.lookup_table import LookupTable, Progress, build_lookup_table, lut_c_files
@@ -28,18 +28,21 @@ class Export:
     table: LookupTable | None = None
 
 
-def export_paths(source: str | os.PathLike, protected: Iterable[Path] = ()) -> tuple[Path, Path]:
-    """The .c file and the .h beside it, both checked before anything is computed."""
+def export_paths(source: str | os.PathLike, protected: Iterable[Path] = (), option: str = "") -> tuple[Path, Path]:
+    """The .c file and the .h beside it, both checked before anything is computed: never an
+    input, nor a new file inside an input folder or the shipped data (``option`` names the
+    output in the error)."""
     source_path = Path(source)
+    name = f"{option} {source_path}" if option else str(source_path)
     if source_path.suffix != ".c":
-        raise OutputError(f"--out {source_path}: expected a .c file name (the .h is written beside it)")
+        raise OutputError(f"{name}: expected a .c file name (the .h is written beside it)")
     if any(c in source_path.name for c in '"\\') or not source_path.name.isprintable():
-        raise OutputError(
-            f"--out {source_path.name!r}: a C file name cannot hold quotes, backslashes or control characters"
-        )
+        raise OutputError(f"{name}: a C file name cannot hold quotes, backslashes or control characters")
     header = source_path.with_suffix(".h")
+    protected = list(protected)
     for path in (source_path, header):
-        check_output_file(path, protected, option="--out")
+        check_output_file(path, protected, option=option)
+    check_output_folder(source_path.parent, protected)
     return source_path, header
 
 
@@ -51,14 +54,16 @@ def export_system(
     max_error: float | None = None,
     protected: Iterable[Path] = (),
     progress: Progress = None,
+    option: str = "",
 ) -> Export:
-    """Write ``system`` as ``source`` (.c) and the .h beside it: both or neither."""
+    """Write ``system`` as ``source`` (.c) and the .h beside it: both or neither (``option``
+    names the output in errors)."""
     if kind not in EXPORT_KINDS or real not in REALS:
         raise SystemDefinitionError(f"expected an export to c or lut in double or float, but got {kind!r}, {real!r}")
     if max_error is not None and kind != "lut":
-        raise SystemDefinitionError("an error bound applies to a lookup table (--to lut) only")
+        raise SystemDefinitionError(f"an error bound applies to a lookup table only, not to an export to {kind!r}")
     protected = list(protected)
-    source_path, header = export_paths(source, protected)
+    source_path, header = export_paths(source, protected, option)
     table = None
     if kind == "lut":
         table = build_lookup_table(system, max_error, progress)

@@ -6,6 +6,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from smds_cli.datasets import datasets_dir
+
 
 def test_fis_show_convert_and_eval(run, tmp_path):
     shown = run("fis", "show", "paper")
@@ -142,3 +144,15 @@ def test_fis_export_refuses_in_one_line_and_writes_nothing(run, tmp_path, monkey
     result = run("fis", "export", "paper", *arguments)
     assert result.exit_code == code and message in result.stderr and "Traceback" not in result.output
     assert list(tmp_path.iterdir()) == []
+
+
+def test_fis_export_never_writes_into_the_shipped_data(run):
+    target = datasets_dir() / "paper" / "smds_review_probe.c"
+    try:
+        result = run("fis", "export", "paper", "--out", target)
+        assert result.exit_code == 1 and "choose another output" in result.stderr
+    finally:
+        written = [p for p in (target, target.with_suffix(".h")) if p.exists()]
+        for path in written:
+            path.unlink()
+    assert written == []

@@ -15,7 +15,10 @@ from smds_cli.fuzzy.export import Export, export_system
 from smds_cli.fuzzy.system import FuzzySystem
 
 CC = shutil.which("cc")
-WARNINGS = ["-Wall", "-Wextra", "-std=c99"]
+WARNINGS = ["-Wall", "-Wextra", "-std=c99", "-pedantic", "-O2"]  # -O2: some warnings need the optimiser's analysis
+# In float, a literal without its f suffix or a double function (exp for expf) promotes the
+# arithmetic to double: these two flags name every such place.
+FLOAT_WARNINGS = ["-Wdouble-promotion", "-Wfloat-conversion"]
 NO_COMPILER = "no C compiler (cc) on PATH: the exported C is not compiled or checked"
 
 # Reads rows of float64 inputs from argv[1], writes each row's outputs and status (float64) to argv[2].
@@ -64,25 +67,43 @@ class Compiled:
         return result[:, :n_outputs], result[:, n_outputs].astype(int)
 
 
-def compile_export(folder: Path, system: FuzzySystem, kind: str = "c", real: str = "double", **options) -> Compiled:
-    """Export ``system`` into ``folder``, compile the .c alone with -Wall -Wextra -std=c99 (its
-    warnings kept), then link it with the driver."""
+SANITIZERS = ["-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
+
+
+def compile_export(
+    folder: Path, system: FuzzySystem, kind: str = "c", real: str = "double", sanitize: bool = False, **options
+) -> Compiled:
+    """Export ``system`` into ``folder``, compile the .c alone with -Wall -Wextra -std=c99
+    -pedantic (and, in float, the promotion warnings; its warnings kept), then link it with the
+    driver."""
     compiler = require_compiler()
     export = export_system(system, folder / "smds_system.c", kind, real, **options)
     source, header = export.paths
     checked = subprocess.run(
-        [compiler, *WARNINGS, "-pedantic", "-c", str(source), "-o", str(folder / "smds_system.o")],
+        [
+            compiler,
+            *WARNINGS,
+            *(FLOAT_WARNINGS if real == "float" else []),
+            "-c",
+            str(source),
+            "-o",
+            str(folder / "smds_system.o"),
+        ],
         capture_output=True,
         text=True,
     )
     assert checked.returncode == 0, checked.stderr
     (folder / "driver.c").write_text(DRIVER.format(header=header.name, real=real))
     program = folder / "run"
-    subprocess.run(
-        [compiler, "-std=c99", "-O2", str(folder / "driver.c"), str(source), "-lm", "-o", str(program)],
-        check=True,
+    linked = subprocess.run(
+        [compiler, "-std=c99", *(SANITIZERS if sanitize else ["-O2"]), str(folder / "driver.c"), str(source), "-lm"]
+        + ["-o", str(program)],
         capture_output=True,
+        text=True,
     )
+    if sanitize and linked.returncode != 0:
+        pytest.skip(f"{compiler} cannot build with -fsanitize=address,undefined here: {linked.stderr.strip()[:200]}")
+    assert linked.returncode == 0, linked.stderr
     return Compiled(export, checked.stderr, program)
 
 
@@ -95,6 +116,21 @@ def edge_values(system: FuzzySystem) -> list[np.ndarray]:
         params = [p for t in variable.terms for p in t.params if np.isfinite(p) and low <= p <= high]
         values.append(np.unique(np.r_[low, high, params]))
     return values
+
+
+def outside_inputs(system: FuzzySystem) -> np.ndarray:
+    """Rows at the middle of every range but one input: half a range below or above it, just
+    past either end, NaN, an infinity or 1e300."""
+    middle = np.array([(low + high) / 2 for low, high in (v.range for v in system.inputs)])
+    rows = []
+    for i, variable in enumerate(system.inputs):
+        low, high = variable.range
+        width, tiny = high - low, 1e-9 * max(1.0, abs(low), abs(high))
+        for value in (low - width / 2, high + width / 2, low - tiny, high + tiny, np.nan, np.inf, -np.inf, 1e300):
+            row = middle.copy()
+            row[i] = value
+            rows.append(row)
+    return np.array(rows)
 
 
 def random_inputs(system: FuzzySystem, count: int, seed: int = 0) -> np.ndarray:

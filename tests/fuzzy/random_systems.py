@@ -98,3 +98,91 @@ def random_system(rng: np.random.Generator) -> FuzzySystem:
         points=int(rng.choice([21, 101, 257])),
         **common,
     )
+
+
+def _every_shape(name: str) -> Variable:
+    """One input with a set of every shape, their extreme branches included (a step smf and
+    zmf, a flat sigmoid, a negative bell exponent, a single-point triangle, both shoulders)."""
+    terms = (
+        Term("tri", "trimf", (0.0, 2.0, 5.0)),
+        Term("trap", "trapmf", (1.0, 3.0, 4.0, 8.0)),
+        Term("g", "gaussmf", (1.5, 5.0)),
+        Term("g2", "gauss2mf", (1.0, 3.0, 2.0, 6.0)),
+        Term("bell", "gbellmf", (2.0, 3.0, 5.0)),
+        Term("bell-", "gbellmf", (2.0, -1.5, 5.0)),
+        Term("sig", "sigmf", (2.0, 5.0)),
+        Term("flat", "sigmf", (0.0, 5.0)),
+        Term("dsig", "dsigmf", (3.0, 2.0, 3.0, 7.0)),
+        Term("psig", "psigmf", (3.0, 2.0, -3.0, 7.0)),
+        Term("s", "smf", (2.0, 8.0)),
+        Term("s step", "smf", (6.0, 6.0)),
+        Term("z", "zmf", (1.0, 9.0)),
+        Term("z step", "zmf", (7.0, 3.0)),
+        Term("pi", "pimf", (1.0, 4.0, 5.0, 9.0)),
+        Term("left", "trapmf", (-np.inf, -np.inf, 2.0, 4.0)),
+        Term("right", "trapmf", (6.0, 8.0, np.inf, np.inf)),
+        Term("point", "trimf", (3.0, 3.0, 3.0)),
+    )
+    return Variable(name, (0.0, 10.0), terms)
+
+
+def odd_systems() -> dict[str, FuzzySystem]:
+    """Hand-made systems at the edges of what a system may be, by name: no rules, an input with
+    one set and one with none, names that C comments must escape, ten inputs, huge and tiny
+    parameters, and every shape with OR, NOT, don't care, weights and two outputs."""
+    one = Variable("one set", (-5.0, 5.0), (Term("only", "gaussmf", (2.0, 0.0)),))
+    out = Variable("out", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.2, 0.5)), Term("c", "trapmf", (0.5, 0.8, 1.0, 1.0))))
+    two = Variable("two", (-100.0, 100.0), (Term("n", "zmf", (-80.0, 0.0)), Term("p", "smf", (0.0, 80.0))))
+    constant = Variable("k", (0.0, 0.0), (Term("k", "constant", (3.0,)),))
+    shapes = _every_shape("x */ /* ???/ σ")
+    rng = np.random.default_rng(5)
+    rules = []
+    for k in range(len(shapes.terms)):
+        antecedent = (int(rng.choice([1, -1])) * (k + 1), int(rng.choice([0, 1, -1])))
+        consequent = (int(rng.integers(1, 3)) * int(rng.choice([1, 1, -1])), int(rng.integers(0, 3)))
+        rules.append(Rule(antecedent, consequent, float(rng.choice([1.0, 0.3, 0.0])), str(rng.choice(["and", "or"]))))
+    ten = tuple(
+        Variable(f"i{k}", (0.0, 1.0), (Term("lo", "trapmf", (0, 0, 0.3, 0.7)), Term("hi", "trapmf", (0.3, 0.7, 1, 1))))
+        for k in range(10)
+    )
+    ten_rules = tuple(
+        Rule(tuple(int(v) for v in rng.integers(0, 3, 10)), (int(rng.integers(1, 3)),)) for _ in range(40)
+    )
+    tiny = Variable(
+        "t", (0.0, 1e-12), (Term("g", "gaussmf", (1e-13, 5e-13)), Term("narrowest", "gaussmf", (1e-160, 5e-13)))
+    )
+    huge = Variable("h", (-1e12, 1e12), (Term("g", "gaussmf", (1e11, 0.0)), Term("widest", "gaussmf", (1e160, 0.0))))
+    small = Variable(
+        "o", (-1e-6, 1e-6), (Term("a", "trimf", (-1e-6, -5e-7, 0.0)), Term("b", "trimf", (0.0, 5e-7, 1e-6)))
+    )
+    return {
+        "no rules": FuzzySystem("none", "mamdani", (one,), (out,), ()),
+        "no rules, sugeno": FuzzySystem("none", "sugeno", (one,), (constant,), (), defuzzification="wtaver"),
+        "one set and none": FuzzySystem(
+            "sets", "mamdani", (one, Variable("no set", (0.0, 1.0), ())), (out, two), (Rule((1, 0), (2, 1)),)
+        ),
+        "names to escape": FuzzySystem(
+            "a */ b /* c ???/ σ",
+            "mamdani",
+            (Variable("Ft */ s", (0.0, 10.0), shapes.terms[:3], "g/* f ??/"),),
+            (Variable("Sm /* s", (0.0, 1.0), out.terms, "*/"),),
+            (Rule((1,), (1,)), Rule((-2,), (2,), 0.5), Rule((3,), (-1,))),
+        ),
+        "ten inputs": FuzzySystem("ten", "mamdani", ten, (out,), ten_rules),
+        "huge and tiny": FuzzySystem(
+            "extremes", "mamdani", (tiny, huge), (small,), (Rule((1, 1), (1,)), Rule((2, 2), (2,), 0.5, "or"))
+        ),
+        "every shape": FuzzySystem("shapes", "mamdani", (shapes, one), (out, two), tuple(rules), points=57),
+        "every shape, prod, sum, bisector": FuzzySystem(
+            "shapes",
+            "mamdani",
+            (shapes, one),
+            (out, two),
+            tuple(rules),
+            and_method="prod",
+            or_method="probor",
+            implication="prod",
+            aggregation="sum",
+            defuzzification="bisector",
+        ),
+    }

@@ -18,8 +18,8 @@ from smds_cli.fuzzy.c_source import CType
 from smds_cli.fuzzy.export import export_system
 from smds_cli.fuzzy.system import FuzzySystem, Rule, Term, Variable
 from smds_cli.trials.human_table import read_human_table
-from tests.fuzzy.c_harness import compile_export, random_inputs
-from tests.fuzzy.random_systems import random_system
+from tests.fuzzy.c_harness import compile_export, outside_inputs, random_inputs
+from tests.fuzzy.random_systems import odd_systems, random_system
 
 CASES = 100_000
 
@@ -91,6 +91,32 @@ def test_random_systems_of_every_shape_and_operator(tmp_path, seed):
     np.testing.assert_array_equal(status & 2 > 0, detail.no_rule_fired.any(axis=1))
 
 
+ODD = odd_systems()
+
+
+@pytest.mark.parametrize("sanitize", [False, True], ids=["O2", "sanitizers"])
+@pytest.mark.parametrize("name", list(ODD), ids=list(ODD))
+def test_odd_systems_compile_clean_and_compute_what_the_engine_computes(tmp_path, name, sanitize):
+    # Truth: the engine (MATLAB's evalfis semantics) on the finite rows, with its own flags:
+    # out of range (1) where an input is outside its range, no rule fired (2) where an output
+    # is the middle of its range; NaN outputs and 4 alone for a NaN, infinite or (float-less)
+    # 1e300 input is what the header promises. Under AddressSanitizer and UBSan any read past
+    # a table or undefined arithmetic stops the program (subprocess.run(check=True) fails).
+    system = ODD[name]
+    compiled = compile_export(tmp_path, system, sanitize=sanitize)
+    assert compiled.warnings == ""
+    inputs = np.vstack([random_inputs(system, 4000, 7), outside_inputs(system)])
+    outputs, status = compiled.run(inputs, len(system.outputs))
+    finite = np.isfinite(inputs).all(axis=1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        detail = system.evaluate_detailed(inputs[finite])
+    np.testing.assert_allclose(outputs[finite], detail.outputs, rtol=1e-9, atol=1e-12 * width(system).max())
+    expected = detail.out_of_range.any(axis=1) * 1 + detail.no_rule_fired.any(axis=1) * 2
+    np.testing.assert_array_equal(status[finite], expected)
+    assert np.isnan(outputs[~finite]).all() and (status[~finite] == 4).all()
+
+
 def one_input_system():
     x = Variable("x", (0.0, 10.0), (Term("low", "trapmf", (-np.inf, -np.inf, 1.0, 5.0)),))
     y = Variable("y", (0.0, 8.0), (Term("a", "trimf", (0.0, 2.0, 4.0)),))
@@ -121,14 +147,20 @@ def test_the_status_flags(tmp_path):
 
 
 def test_both_files_or_neither_and_one_line_errors(tmp_path):
-    with pytest.raises(OutputError, match=r"--out .*s.txt: expected a .c file name"):
+    with pytest.raises(OutputError, match=r"^\S*s.txt: expected a .c file name") as refused:
         export_system(one_input_system(), tmp_path / "s.txt")
+    assert "--" not in str(refused.value)  # the library's words: the CLI names its option
     with pytest.raises(OutputError, match="cannot hold quotes, backslashes or control characters"):
         export_system(one_input_system(), tmp_path / 'a"b.c')  # '#include "a"b.h"' would not compile
     (tmp_path / "s.h").mkdir()
     with pytest.raises(OutputError, match="expected a file name for the output, but it is a folder"):
         export_system(one_input_system(), tmp_path / "s.c")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.h"]
+    data = tmp_path / "data"  # an input folder (the CLI protects the shipped data so)
+    data.mkdir()
+    with pytest.raises(OutputError, match=r"data/sub: is the input folder .* or inside it"):
+        export_system(one_input_system(), data / "sub" / "new.c", protected=[data])
+    assert list(data.iterdir()) == []
     with pytest.raises(SystemDefinitionError, match="applies to a lookup table"):
         export_system(one_input_system(), tmp_path / "t.c", max_error=1.0)
     with pytest.raises(SystemDefinitionError, match="past float's range"):
