@@ -4,9 +4,11 @@ to the points, the smoothing chosen by leave-one-point-out, and how well it all 
 The paper drew its sets and 35 rules by hand from 15 human optima (Tables 3-5). Here:
 
 1. Ft_s: a Ruspini partition (shoulder, triangles, shoulder) on the tested weights, with a
-   shoulder below the lightest mirrored about the next: the paper's five sets exactly.
-2. Fn_s: a Ruspini partition on the centres of an optimal 1-D clustering of the logarithms
-   of the slip forces W / (2 mu) (eq. 6 with Ft_s = W), in whole gf, ending at the grip limit.
+   shoulder below the lightest mirrored about the next: the paper's five sets on its range,
+   the lowest's foot at -inf as the highest's is at +inf.
+2. Fn_s: a Ruspini partition (open below, as Ft_s) on the centres of an optimal 1-D clustering
+   of the logarithms of the slip forces W / (2 mu) (eq. 6 with Ft_s = W), in whole gf, ending
+   at the grip limit.
 3. The layout: AND prod, the paper's seven Sm_s sets as equal triangles evenly spaced over the
    table's values, implication prod, aggregation sum, centroid. The output is then the bilinear
    interpolation of the rule table at 101, 201 or 1001 output samples and without samples, and

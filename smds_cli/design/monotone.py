@@ -8,7 +8,8 @@ grid over its inputs (:func:`surface_monotonicity` measures it). The designed sy
 layout that is monotone whatever the data, and whose output does not depend on how the output
 is sampled:
 
-- inputs: Ruspini partitions (shoulder, triangles, shoulder; the degrees sum to 1);
+- inputs: Ruspini partitions (shoulder, triangles, shoulder; the degrees sum to 1), the outer
+  shoulders open to -inf and +inf so that they do for every real input;
 - AND prod: rule (i, j) fires with mu_i(Ft) nu_j(Fn), and these strengths sum to 1;
 - output: equal triangles of half-width h, each whole inside the output range, with implication
   prod and aggregation sum (an additive fuzzy system: Kosko, *Fuzzy Engineering*, 1997);
@@ -31,7 +32,8 @@ Proof:
 3. The two rules of a cell share its strength s: they add s ((1 - share) c_k + share c_(k+1)) =
    s v_ij to the mean's numerator and s to its denominator. With prod AND the strengths sum to
    1, so the output is sum_ij mu_i(Ft) nu_j(Fn) v_ij: the bilinear interpolation of the table on
-   the grid of characteristic points (constant beyond the outer ones, where one set holds).
+   the grid of characteristic points (constant beyond the outer ones on every side, where one
+   set holds).
 4. Between characteristic points i and i+1 of Ft_s the derivative is
    sum_j nu_j(Fn) (v_(i+1)j - v_ij) / (k_(i+1) - k_i) >= 0 when every column is non-decreasing
    (Fn_s likewise with the rows). The surface is continuous, so it is non-decreasing over the
@@ -40,10 +42,9 @@ Proof:
 
 The step in 2 is why the sets are whole, equal and h = 12 steps of a 100-step range: a set cut
 by the range's end, or a set clipped (min implication) instead of scaled, has an area that
-depends on where the samples fall, and the centroid then moves with the resolution (the
-previous layout, one spike half a sample wide per rule value, moved by up to 51.6 gf at 100
-samples on the 61 x 61 grid). MATLAB's min AND would need more: the weighted mean of a monotone table with
-min strengths dips unless each 2 x 2 block is balanced (the previous layout's inequalities).
+depends on where the samples fall, and the centroid then moves with the resolution
+(docs/design.md measures a layout that did). MATLAB's min AND would need more: the weighted
+mean of a monotone table with min strengths dips unless each 2 x 2 block is balanced.
 """
 
 from __future__ import annotations

@@ -1,14 +1,18 @@
 """Ruspini partitions from characteristic points, and the 1-D clustering that places them.
 
 A partition from k_1 < ... < k_n: set 1 is the shoulder [lo, lo, k_1, k_2], set i the triangle
-[k_(i-1), k_i, k_(i+1)], set n the shoulder [k_(n-1), k_n, inf, inf]. At every input the degrees
-sum to 1, so some set always holds. The paper's sets are all of this kind.
+[k_(i-1), k_i, k_(i+1)], set n the shoulder [k_(n-1), k_n, inf, inf]. At every input from lo up
+the degrees sum to 1, so some set always holds. The paper's sets are all of this kind. With
+``open_below`` the first shoulder is [-inf, -inf, k_1, k_2]: the degrees sum to 1 below lo too
+(MATLAB's trapmf is 0 below its first foot, so with lo as the foot an input a little under the
+range, a grip sensor's noise about 0 gf, fires no rule at all).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from smds_cli.errors import DesignError
 from smds_cli.fuzzy.system import Term, Variable
 
 PAPER_NAMES = {
@@ -43,6 +47,8 @@ def optimal_clusters(values: np.ndarray, k: int) -> np.ndarray:
     squared error, found exactly by dynamic programming over the sorted values."""
     x = np.sort(np.asarray(values, dtype=float))
     n = x.size
+    if np.unique(x).size < k:
+        raise DesignError(f"{np.unique(x).size} distinct value(s) cannot make {k} clusters")
     prefix = np.r_[0.0, np.cumsum(x)]
     prefix2 = np.r_[0.0, np.cumsum(x**2)]
 
@@ -78,13 +84,17 @@ def strictly_increasing(points: np.ndarray, low: float) -> np.ndarray:
     return result
 
 
-def partition(name: str, points: np.ndarray, value_range: tuple[float, float], unit: str = "gf") -> Variable:
-    """A Ruspini partition from characteristic points: shoulder, triangles, shoulder."""
+def partition(
+    name: str, points: np.ndarray, value_range: tuple[float, float], unit: str = "gf", open_below: bool = False
+) -> Variable:
+    """A Ruspini partition from characteristic points: shoulder, triangles, shoulder (the first
+    shoulder's foot at -inf with ``open_below``, else at the range's low end)."""
     k = list(map(float, points))
     n = len(k)
     names = PAPER_NAMES.get(name, {}).get(n) or [(f"S{i + 1}", "") for i in range(n)]
     low = float(value_range[0])
-    terms = [Term(names[0][0], "trapmf", (low, low, k[0], k[1]), names[0][1])]
+    foot = -np.inf if open_below else low
+    terms = [Term(names[0][0], "trapmf", (foot, foot, k[0], k[1]), names[0][1])]
     terms += [Term(names[i][0], "trimf", (k[i - 1], k[i], k[i + 1]), names[i][1]) for i in range(1, n - 1)]
     terms.append(Term(names[-1][0], "trapmf", (k[-2], k[-1], np.inf, np.inf), names[-1][1]))
     return Variable(name, (low, float(value_range[1])), tuple(terms), unit)

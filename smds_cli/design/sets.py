@@ -95,13 +95,16 @@ def training_points(human: pd.DataFrame, settings: DesignSettings) -> pd.DataFra
             "the Ft_s sets need at least two tested weights"
         )
     slip = np.minimum(slip_grip_force_gf(points["weight_gf"], points["cof"]), settings.grip_limit_gf)
-    distinct = np.unique(slip).size
-    if distinct < settings.fn_sets - 1:
-        fix = f"use --fn-sets {distinct + 1} or fewer" if distinct + 1 >= 3 else "add points"
+    forces, counts = np.unique(slip, return_counts=True)
+    # Leave-one-point-out designs without each point: leaving out a force no other point has
+    # leaves one fewer to cluster.
+    distinct, in_every_fold = forces.size, forces.size - int((counts == 1).any())
+    if in_every_fold < settings.fn_sets - 1:
+        fix = f"use {in_every_fold + 1} Fn_s sets or fewer" if in_every_fold + 1 >= 3 else "add points"
         raise DesignError(
             f"human table: {len(points)} point(s) with a margin have {distinct} distinct slip force(s) "
-            f"W / (2 mu), but {settings.fn_sets} Fn_s sets need at least {settings.fn_sets - 1} "
-            f"(fewer points than sets): {fix}"
+            f"W / (2 mu) ({in_every_fold} once leave-one-point-out leaves one out), but "
+            f"{settings.fn_sets} Fn_s sets need at least {settings.fn_sets - 1} (fewer points than sets): {fix}"
         )
     points = points.sort_values(["weight_gf", "cof"], ascending=[True, False], kind="stable").reset_index(drop=True)
     return points.assign(fn_gf=slip_grip_force_gf(points["weight_gf"], points["cof"]))
@@ -129,11 +132,12 @@ def _fn_points(slip_gf: np.ndarray, count: int, grip_limit_gf: float) -> np.ndar
 
 
 def design_sets(points: pd.DataFrame, settings: DesignSettings) -> DesignSets:
-    """Steps 1-2: the Ft_s and Fn_s partitions from the training points."""
+    """Steps 1-2: the Ft_s and Fn_s partitions from the training points, open below (an input
+    a little under 0 gf gets the lowest sets' answer, as one past the range the highest's)."""
     ft_points = _ft_points(points["weight_gf"].to_numpy(float), settings.ft_sets)
-    ft = partition("Ft_s", ft_points, (0.0, float(ft_points[-1])))
+    ft = partition("Ft_s", ft_points, (0.0, float(ft_points[-1])), open_below=True)
     fn_points = _fn_points(points["fn_gf"].to_numpy(float), settings.fn_sets, settings.grip_limit_gf)
-    fn = partition("Fn_s", fn_points, (0.0, settings.grip_limit_gf))
+    fn = partition("Fn_s", fn_points, (0.0, settings.grip_limit_gf), open_below=True)
     return DesignSets(ft, fn)
 
 

@@ -159,7 +159,11 @@ def test_bad_tables_give_one_line_and_write_nothing(run, tmp_path):
         "weight_gf,cof,status,n_trials,n_used,sm_gf,sm_pct\n300,0.5,ok,70,70,40,13\n500,0.5,ok,70,70,60,12\n"
     )
     result = run("build-fis", table, "--out", tmp_path / "s.json")
-    assert result.exit_code == 1 and "fewer points than sets): use --fn-sets 3 or fewer" in result.stderr
+    # Two forces, one in each leave-one-out fold: no number of Fn_s sets (three at least) will
+    # do (this once said "use --fn-sets 3 or fewer", which then failed with a traceback).
+    assert result.exit_code == 1 and "fewer points than sets): add points" in result.stderr
+    three = run("build-fis", table, "--fn-sets", "3", "--out", tmp_path / "s.json")
+    assert three.exit_code == 1 and "Traceback" not in three.output and "add points" in three.stderr
     infinite = tmp_path / "inf.csv"
     infinite.write_text(
         "weight_gf,cof,status,n_trials,n_used,sm_gf,sm_pct\n300,0.5,ok,70,70,40,13\ninf,0.5,ok,70,70,60,12\n"

@@ -67,7 +67,9 @@ def read_plain_fis(text: str) -> PlainSystem:
 
 def fuzzylite_evaluator(plain: PlainSystem):
     """pyfuzzylite 7 (one case per call), its documented defaults: Centroid's resolution 100
-    (the midpoint rule over the output range); AND/implication/aggregation as the file says."""
+    (the midpoint rule over the output range); AND/implication/aggregation as the file says. A
+    Sugeno file (Type='sugeno', constant outputs) gets fuzzylite's Constant terms and its
+    WeightedAverage, no implication and no aggregation, as fuzzylite's Takagi-Sugeno examples."""
     import fuzzylite as fl
 
     # pyfuzzylite 7 formats its sets for a debug log line at every sample (f-strings, made
@@ -76,19 +78,21 @@ def fuzzylite_evaluator(plain: PlainSystem):
     fl.Activated.__str__ = lambda self: "activated"
     norms = {"min": fl.Minimum(), "prod": fl.AlgebraicProduct(), "max": fl.Maximum(), "sum": fl.UnboundedSum()}
 
+    sugeno = plain.methods["Type"] == "sugeno"
+
     def term(name, shape, params):
-        return fl.Triangle(name, *params) if shape == "trimf" else fl.Trapezoid(name, *params)
+        kinds = {"trimf": fl.Triangle, "trapmf": fl.Trapezoid, "constant": fl.Constant}
+        return kinds[shape](name, *params)
 
     def variables(kind, v, **extra):
         return kind(name=v.name, minimum=v.low, maximum=v.high, terms=[term(*t) for t in v.terms], **extra)
 
     methods = plain.methods
-    output = variables(
-        fl.OutputVariable, plain.output, aggregation=norms[methods["AggMethod"]], defuzzifier=fl.Centroid()
-    )
+    aggregation, defuzzifier = (None, fl.WeightedAverage()) if sugeno else (norms[methods["AggMethod"]], fl.Centroid())
+    output = variables(fl.OutputVariable, plain.output, aggregation=aggregation, defuzzifier=defuzzifier)
     block = fl.RuleBlock(
         conjunction=norms[methods["AndMethod"]],
-        implication=norms[methods["ImpMethod"]],
+        implication=None if sugeno else norms[methods["ImpMethod"]],
         activation=fl.General(),
     )
     engine = fl.Engine(

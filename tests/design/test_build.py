@@ -4,6 +4,7 @@ monotone surfaces on random and demo human tables, the Sugeno form, the closed l
 bootstrap spread of the points and of the subjects, determinism, bad tables and trial tables,
 and the output files."""
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +21,7 @@ from smds_cli.design.monotone import falls_of, input_grid, surface_monotonicity
 from smds_cli.design.resolution import continuous_centroid, with_points
 from smds_cli.design.sets import MAX_BOOTSTRAP, DesignSettings, design_sets, training_points
 from smds_cli.design.validation import design_spread, design_with
-from smds_cli.errors import DesignError, InputDataError, OutputError
+from smds_cli.errors import DesignError, InputDataError, InputRangeWarning, OutputError
 from smds_cli.fuzzy.loading import load_fis
 from smds_cli.trials.bootstrap import resampled_optima
 from smds_cli.trials.human_table import read_human_table, validate_human_table
@@ -47,10 +48,28 @@ def built(human, paper_system):
     return build_fis(human, DesignSettings(), paper_system)
 
 
-def test_ft_sets_are_exactly_the_papers(built, paper_system):
+def test_ft_sets_are_the_papers_open_below(built, paper_system):
     # "VL (very light): [0, 0, 100, 300]; L: [100, 300, 500]; MW: [300, 500, 700]; H: [500, 700, 900];
-    #  VH: [700, 900, +inf, +inf]"
-    assert built.system.inputs[0] == paper_system.inputs[0]
+    #  VH: [700, 900, +inf, +inf]": the same sets on the range, VL's foot at -inf as VH's is at +inf.
+    designed, paper = built.system.inputs[0], paper_system.inputs[0]
+    assert designed.range == paper.range and designed.terms[1:] == paper.terms[1:]
+    assert designed.terms[0].params == (-np.inf, -np.inf, 100.0, 300.0)
+    x = np.linspace(0.0, 900.0, 9001)
+    for ours, theirs in zip(designed.terms, paper.terms):
+        assert (ours.membership(x) == theirs.membership(x)).all()
+
+
+def test_inputs_a_little_under_the_range_get_the_lowest_sets_answer(built):
+    # A grip sensor's noise about 0 gf: the designed output is the bilinear interpolation of
+    # its table, constant below the first characteristic points (Ft_s 100, Fn_s 200 gf; the
+    # paper's sets, whose feet are at 0, fire no rule there and give the middle of the range).
+    system = built.system
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", InputRangeWarning)
+        detail = system.evaluate_detailed(np.array([[-1.0, 400.0], [300.0, -0.1], [-5.0, -5.0], [50.0, 100.0]]))
+    inside = system.evaluate(np.array([[0.0, 400.0], [300.0, 0.0], [0.0, 0.0], [50.0, 100.0]]))
+    np.testing.assert_array_equal(detail.outputs, inside)
+    assert not detail.no_rule_fired.any() and detail.out_of_range[:3].any(axis=1).all()
 
 
 def test_the_default_beats_the_papers_smds_without_overfitting(built):
@@ -199,8 +218,15 @@ def test_the_bootstrap_spread_is_seeded(human, built):
 
 def test_bad_tables_say_what_would_do(human):
     five = human.iloc[[0, 1, 2, 5, 6]]  # 300 gf and 500 gf, five distinct slip forces
-    with pytest.raises(DesignError, match=r"5 distinct slip force\(s\) .* need at least 6 .* use --fn-sets 6 or fewer"):
+    with pytest.raises(DesignError, match=r"5 distinct slip force\(s\) .* need at least 6 .* use 5 Fn_s sets or fewer"):
         build_fis(five)
+    # Six sets need five forces, and leave-one-point-out has four: once a traceback from the
+    # clustering (the message said "use --fn-sets 6 or fewer"); so are 16 sets on 15 points.
+    with pytest.raises(DesignError, match=r"\(4 once leave-one-point-out leaves one out\)"):
+        build_fis(five, DesignSettings(fn_sets=6))
+    with pytest.raises(DesignError, match=r"15 distinct .* \(14 once .* use 15 Fn_s sets or fewer"):
+        build_fis(human, DesignSettings(fn_sets=16))
+    assert len(build_fis(five, DesignSettings(fn_sets=5)).system.inputs[1].terms) == 5
     with pytest.raises(DesignError, match="no point has a margin"):
         build_fis(human.assign(status="OL"))
     with pytest.raises(DesignError, match="at least two tested weights"):
