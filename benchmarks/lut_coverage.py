@@ -89,7 +89,7 @@ def main() -> None:
     points = training_points(read_human_table(dataset_path("paper", "human_optimum.csv")), DesignSettings())
     (designed,) = design_with(points, design_sets(points, DesignSettings()), (0.5,))
     coverage("designed (default)", designed, None)
-    coverage("Gaussian bump", bump(Term("spike", "gaussmf", (0.4, 40.6))), 0.5)
+    coverage("Gaussian bump", bump(Term("bump", "gaussmf", (0.4, 40.6))), 0.5)
     coverage("bell bump", bump(Term("bell", "gbellmf", (0.3, 4.0, 63.3))), 0.5)
     for seed in range(12):
         coverage(f"narrow sets {seed}", narrow_system(seed), 0.05)

@@ -83,6 +83,22 @@ def test_the_default_beats_the_papers_smds_without_overfitting(built):
     assert tuned.cross_validation["mean_abs_error_gf"] >= default.cross_validation["mean_abs_error_gf"]
 
 
+def test_the_figures_readme_and_docs_quote(built):
+    # README (build-fis) and docs/design.md quote these for the default build on the paper's
+    # table: a change that moves them must change the text too.
+    default, tuned = built.methods
+    assert (built.smoothing, tuned.smoothing, len(built.system.rules)) == (0.5, 0.1, 70)
+    assert (
+        round(default.fit["mean_abs_error_gf"], 2) == 0.61
+        and round(default.cross_validation["mean_abs_error_gf"], 2) == 8.82
+    )
+    assert (
+        round(tuned.fit["mean_abs_error_gf"], 2) == 0.43
+        and round(tuned.cross_validation["mean_abs_error_gf"], 2) == 9.16
+    )
+    assert np.round(built.system.outputs[0].range, 1).tolist() == [-46.0, 468.1]
+
+
 def test_fit_figures_are_the_engines_outputs_against_tables_3_and_4(built, human):
     points = human[human["status"] == "ok"]
     inputs = np.column_stack([points["weight_gf"], points["weight_gf"] / (2 * points["cof"])])

@@ -134,6 +134,7 @@ def odd_systems() -> dict[str, FuzzySystem]:
     out = Variable("out", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.2, 0.5)), Term("c", "trapmf", (0.5, 0.8, 1.0, 1.0))))
     two = Variable("two", (-100.0, 100.0), (Term("n", "zmf", (-80.0, 0.0)), Term("p", "smf", (0.0, 80.0))))
     constant = Variable("k", (0.0, 0.0), (Term("k", "constant", (3.0,)),))
+    linear = Variable("l", (0.0, 0.0), (Term("flat", "constant", (-2.0,)), Term("slope", "linear", (1.5, -0.25, 4.0))))
     shapes = _every_shape("x */ /* ???/ σ")
     rng = np.random.default_rng(5)
     rules = []
@@ -173,6 +174,18 @@ def odd_systems() -> dict[str, FuzzySystem]:
             "extremes", "mamdani", (tiny, huge), (small,), (Rule((1, 1), (1,)), Rule((2, 2), (2,), 0.5, "or"))
         ),
         "every shape": FuzzySystem("shapes", "mamdani", (shapes, one), (out, two), tuple(rules), points=57),
+        "every shape, max, prod, som": FuzzySystem(
+            "shapes", "mamdani", (shapes, one), (out, two), tuple(rules), implication="prod", defuzzification="som"
+        ),
+        "every shape, sugeno, wtsum": FuzzySystem(
+            "shapes",
+            "sugeno",
+            (shapes, one),
+            (linear, constant),
+            tuple(Rule(r.antecedent, (abs(r.consequent[0]), 1), r.weight, r.connective) for r in rules),
+            or_method="probor",
+            defuzzification="wtsum",
+        ),
         "every shape, prod, sum, bisector": FuzzySystem(
             "shapes",
             "mamdani",

@@ -16,12 +16,13 @@ from smds_cli.design.validation import design_with
 from smds_cli.errors import NoRuleFiredWarning, OutputError, SystemDefinitionError
 from smds_cli.fuzzy.c_source import CType
 from smds_cli.fuzzy.export import export_system
-from smds_cli.fuzzy.system import FuzzySystem, Rule, Term, Variable
+from smds_cli.fuzzy.system import DEFUZZIFICATION, METHODS, FuzzySystem, Rule, Term, Variable
 from smds_cli.trials.human_table import read_human_table
 from tests.fuzzy.c_harness import compile_export, outside_inputs, random_inputs
 from tests.fuzzy.random_systems import odd_systems, random_system
 
 CASES = 100_000
+RANDOM_SEEDS = range(12)
 
 
 @pytest.fixture(scope="module")
@@ -74,7 +75,7 @@ def test_the_designed_system_is_its_own_table(systems):
     assert [a.size for a in table.axes] == [6, 8] and table.measured[0] < 1e-9
 
 
-@pytest.mark.parametrize("seed", range(12))
+@pytest.mark.parametrize("seed", RANDOM_SEEDS)
 def test_random_systems_of_every_shape_and_operator(tmp_path, seed):
     # Random systems drawing on every membership function, AND/OR method, NOT, don't care,
     # rule weights, implication, aggregation and defuzzification, Mamdani and Sugeno (linear
@@ -92,6 +93,22 @@ def test_random_systems_of_every_shape_and_operator(tmp_path, seed):
 
 
 ODD = odd_systems()
+
+
+def test_the_systems_checked_draw_on_every_shape_and_method():
+    # "Every membership function and operator" is what the export claims to cover: the random
+    # and odd systems below must hold each at least once (seeds 0-11 alone had no wtsum, no som).
+    systems = [random_system(np.random.default_rng(seed)) for seed in RANDOM_SEEDS] + list(ODD.values())
+    shapes = {t.shape for s in systems for v in s.inputs + s.outputs for t in v.terms}
+    assert shapes >= {"trimf", "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf", "psigmf"}
+    assert shapes >= {"smf", "zmf", "pimf", "constant", "linear"}
+    for attribute, allowed in METHODS.items():
+        assert {getattr(s, attribute) for s in systems if s.type == "mamdani"} == set(allowed), attribute
+    for kind, allowed in DEFUZZIFICATION.items():
+        assert {s.defuzzification for s in systems if s.type == kind} == set(allowed), kind
+    rules = [r for s in systems for r in s.rules]
+    assert {r.connective for r in rules} == {"and", "or"} and any(r.weight < 1 for r in rules)
+    assert any(i < 0 for r in rules for i in r.antecedent) and any(i == 0 for r in rules for i in r.antecedent)
 
 
 @pytest.mark.parametrize("sanitize", [False, True], ids=["O2", "sanitizers"])

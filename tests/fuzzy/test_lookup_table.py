@@ -27,7 +27,7 @@ def narrow(term: Term) -> FuzzySystem:
 
 @pytest.mark.parametrize(
     "term",
-    [Term("spike", "gaussmf", (0.4, 40.6)), Term("bell", "gbellmf", (0.3, 4.0, 63.3))],
+    [Term("bump", "gaussmf", (0.4, 40.6)), Term("bell", "gbellmf", (0.3, 4.0, 63.3))],
     ids=["gaussian", "bell"],
 )
 def test_a_narrow_set_between_the_checks_is_held_to_the_bound(tmp_path, term):
