@@ -9,6 +9,7 @@ import warnings
 
 import numpy as np
 import pytest
+from scipy.interpolate import RegularGridInterpolator
 
 from smds_cli.datasets import dataset_path
 from smds_cli.design.sets import DesignSettings, design_sets, training_points
@@ -16,6 +17,7 @@ from smds_cli.design.validation import design_with
 from smds_cli.errors import NoRuleFiredWarning, OutputError, SystemDefinitionError
 from smds_cli.fuzzy.c_source import CType
 from smds_cli.fuzzy.export import export_system
+from smds_cli.fuzzy.lookup_table import build_lookup_table
 from smds_cli.fuzzy.system import DEFUZZIFICATION, METHODS, FuzzySystem, Rule, Term, Variable
 from smds_cli.trials.human_table import read_human_table
 from tests.fuzzy.c_harness import compile_export, outside_inputs, random_inputs
@@ -68,11 +70,15 @@ def test_a_lookup_table_holds_its_stated_bound(tmp_path, systems, name):
 
 def test_the_designed_system_is_its_own_table(systems):
     # The designed output is the bilinear interpolation of its table (smds_cli.design.monotone):
-    # the lookup table's first grid, the sets' corners, already holds it to rounding.
-    from smds_cli.fuzzy.lookup_table import build_lookup_table
-
-    table = build_lookup_table(systems["designed"], 0.01)
-    assert [a.size for a in table.axes] == [6, 8] and table.measured[0] < 1e-9
+    # the lookup table's first grid, the range's ends and the sets' corners (the paper's Ft_s
+    # points; Fn_s's from the clustering), already holds it. Truth: scipy's bilinear
+    # interpolation of the table's node values against the engine on random inputs.
+    system = systems["designed"]
+    table = build_lookup_table(system, 0.01)
+    assert table.axes[0].tolist() == [0.0, 100.0, 300.0, 500.0, 700.0, 900.0] and table.axes[1].size == 8
+    x = np.random.default_rng(2).uniform((0.0, 0.0), (900.0, 2800.0), (10_000, 2))
+    bilinear = RegularGridInterpolator(table.axes, table.values[..., 0])(x)
+    assert np.abs(bilinear - system.evaluate(x)[:, 0]).max() < 1e-9 and table.measured[0] < 1e-9
 
 
 @pytest.mark.parametrize("seed", RANDOM_SEEDS)
