@@ -3,6 +3,9 @@ the umask, inputs are never overwritten."""
 
 import os
 import stat
+import subprocess
+import sys
+import threading
 from pathlib import Path
 
 import pytest
@@ -11,6 +14,7 @@ from smds_cli.errors import OutputError
 from smds_cli.files import (
     atomic_path,
     check_output_file,
+    check_output_folder,
     output_folder,
     write_text_atomic,
     write_texts_together,
@@ -130,3 +134,205 @@ def test_an_output_file_is_checked_before_the_work(tmp_path):
     with pytest.raises(OutputError):
         check_output_file(tmp_path / "in.csv", [tmp_path / "in.csv"])
     assert check_output_file(tmp_path / "new" / "deeper" / "e.csv") == tmp_path / "new" / "deeper" / "e.csv"
+
+
+# --- issue 17: smds's own files are never a target; links and FIFOs are refused ----------------
+
+REPO = Path(__file__).resolve().parents[1]
+SHIPPED_SMDS = REPO / "datasets" / "paper" / "smds.json"
+DEMO_MANIFEST = REPO / "datasets" / "demo" / "trials.csv"
+
+
+@pytest.fixture
+def shipped_files_kept():
+    """The shipped files these tests aim at, restored should a test find them writable (so a
+    failing test cannot damage the checkout), and checked unchanged afterwards."""
+    kept = {path: path.read_bytes() for path in (SHIPPED_SMDS, DEMO_MANIFEST)}
+    yield
+    changed = [path for path, data in kept.items() if path.read_bytes() != data]
+    for path, data in kept.items():
+        path.write_bytes(data)
+    assert not changed, f"shipped files were overwritten: {changed}"
+
+
+def _ways_into_the_shipped_data(tmp_path, monkeypatch):
+    """The shipped paper SMDS named absolutely, relatively, through '..' and through a link."""
+    monkeypatch.chdir(REPO)
+    (tmp_path / "link").symlink_to(SHIPPED_SMDS.parent, target_is_directory=True)
+    return [
+        SHIPPED_SMDS,
+        Path("datasets/paper/smds.json"),
+        tmp_path / ".." / Path(*[".."] * len(tmp_path.parts)) / SHIPPED_SMDS.relative_to("/"),
+        tmp_path / "link" / "smds.json",
+    ]
+
+
+def test_no_path_into_the_shipped_data_is_ever_a_target(tmp_path, monkeypatch, shipped_files_kept):
+    # The issue: `build-fis ... --out datasets/paper/smds.json` replaced the shipped paper SMDS.
+    for target in _ways_into_the_shipped_data(tmp_path, monkeypatch):
+        with pytest.raises(OutputError, match="shipped data .* never written"):
+            write_text_atomic(target, "{}")
+        with pytest.raises(OutputError, match="shipped data"):
+            check_output_file(target)
+        with pytest.raises(OutputError, match="shipped data"):
+            write_texts_together([(tmp_path / "fine.txt", "x"), (target, "{}")])
+    assert not (tmp_path / "fine.txt").exists()  # checked before anything is written
+
+
+def test_no_output_folder_lands_in_the_shipped_data_or_the_package(tmp_path, monkeypatch, shipped_files_kept):
+    # The issue: `analyze SET --out datasets/demo` replaced the demo's manifest.
+    monkeypatch.chdir(REPO)
+    (tmp_path / "demo").symlink_to(DEMO_MANIFEST.parent, target_is_directory=True)
+    for folder in (Path("datasets/demo"), tmp_path / "demo", Path("smds_cli") / "fuzzy", Path("datasets")):
+        with pytest.raises(OutputError, match="(shipped data|installed package) .* never written"):
+            with output_folder(folder) as staging:
+                (staging / "trials.csv").write_text("results\n")
+        with pytest.raises(OutputError, match="never written"):
+            check_output_folder(folder)
+    with pytest.raises(OutputError, match="installed package"):
+        write_text_atomic(REPO / "smds_cli" / "new_module.py", "")
+    assert not (REPO / "smds_cli" / "new_module.py").exists()
+
+
+def test_a_symbolic_link_or_a_fifo_is_never_replaced(tmp_path):
+    real = tmp_path / "real.txt"
+    real.write_text("mine\n")
+    link = tmp_path / "link.txt"
+    link.symlink_to(real)
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(OutputError, match="link.txt: is a symbolic link"):
+        write_text_atomic(link, "new\n")
+    with pytest.raises(OutputError, match="fifo: expected a regular file or a new name, but it is a FIFO"):
+        write_text_atomic(fifo, "new\n")
+    with pytest.raises(OutputError, match="fifo: expected a folder for the outputs, but it is a FIFO"):
+        check_output_folder(fifo)
+    with pytest.raises(OutputError, match="is a symbolic link"):
+        check_output_file(link)
+    assert link.is_symlink() and real.read_text() == "mine\n" and stat.S_ISFIFO(fifo.stat().st_mode)
+
+
+def test_an_output_folder_never_replaces_a_link_inside_it(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (tmp_path / "elsewhere").mkdir()
+    (out / "a.csv").symlink_to(tmp_path / "elsewhere" / "kept.csv")
+    (out / "figures").symlink_to(tmp_path / "elsewhere", target_is_directory=True)
+    for name in ("a.csv", "figures/b.png"):
+        with pytest.raises(OutputError, match="symbolic link"):
+            with output_folder(out) as staging:
+                (staging / "z.csv").write_text("new\n")
+                (staging / name).parent.mkdir(exist_ok=True)
+                (staging / name).write_text("new\n")
+    assert (out / "a.csv").is_symlink() and not (out / "z.csv").exists()  # nothing moved
+    assert list((tmp_path / "elsewhere").iterdir()) == []
+
+
+# --- issue 17: temporaries belong to their process ---------------------------------------------
+
+
+def _pid_of_ended_process() -> int:
+    done = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    return int(done.stdout)
+
+
+def test_a_live_run_s_temporaries_are_never_removed(tmp_path):
+    # The issue: two `reproduce` runs into one --out deleted each other's live staging folder.
+    other = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        live = tmp_path / f".report.md.p{other.pid}.abcd1234.tmp"
+        live_folder = tmp_path / f".paper.p{other.pid}.abcd1234.tmp"
+        dead = tmp_path / f".report.md.p{_pid_of_ended_process()}.efgh5678.tmp"
+        legacy = tmp_path / ".report.md.ijkl9012.tmp"  # an earlier version's, from a killed run
+        for path in (live, dead, legacy):
+            path.write_text("temporary")
+        live_folder.mkdir()
+        (live_folder / "report.md").write_text("staged")
+        write_text_atomic(tmp_path / "report.md", "x\n")
+        with output_folder(tmp_path / "paper") as staging:
+            (staging / "t.csv").write_text("y\n")
+        assert live.exists() and (live_folder / "report.md").exists()
+        assert not dead.exists() and not legacy.exists()
+    finally:
+        other.kill()
+        other.wait()
+
+
+def test_two_runs_into_one_folder_leave_one_whole_run(tmp_path):
+    # Both stage at once (the barrier), so without ownership the second deletes the first's
+    # staging folder; both must succeed, and the folder then holds one run's files only.
+    out = tmp_path / "out"
+    names = [f"t{k}.csv" for k in range(5)]
+    entered = threading.Barrier(2, timeout=20)
+    errors = []
+
+    def run(label: str) -> None:
+        try:
+            with output_folder(out) as staging:
+                entered.wait()
+                for name in names:
+                    (staging / name).write_text(label)
+                entered.wait()
+        except Exception as error:  # noqa: BLE001 - reported by the assertion below
+            errors.append(error)
+
+    threads = [threading.Thread(target=run, args=(label,)) for label in "AB"]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(30)
+    assert errors == []
+    assert len({(out / name).read_text() for name in names}) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_moves_into_one_folder_take_turns(tmp_path, monkeypatch):
+    # Run A is moving its files (after its first rename it gives B a second to cut in); B's move
+    # waits for A's to end, so every file ends up B's. Without the folder lock B moves in
+    # between and the folder holds a mix.
+    import smds_cli.files as files
+
+    out = tmp_path / "out"
+    names = [f"t{k}.csv" for k in range(4)]
+    a_moving, b_done = threading.Event(), threading.Event()
+    real_replace = os.replace
+
+    def replace(source, destination):
+        real_replace(source, destination)
+        if threading.current_thread().name == "A" and not a_moving.is_set():
+            a_moving.set()
+            b_done.wait(1.0)
+
+    monkeypatch.setattr(files.os, "replace", replace)
+    errors = []
+
+    def run(label: str) -> None:
+        try:
+            with output_folder(out) as staging:
+                for name in names:
+                    (staging / name).write_text(label)
+                if label == "B":
+                    a_moving.wait(20)
+        except Exception as error:  # noqa: BLE001 - reported by the assertion below
+            errors.append(error)
+        if label == "B":
+            b_done.set()
+
+    threads = [threading.Thread(target=run, args=(label,), name=label) for label in "AB"]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(30)
+    assert errors == [] and [(out / name).read_text() for name in names] == ["B"] * len(names)
+
+
+def test_a_failure_inside_an_output_folder_names_the_target_not_the_staging(tmp_path, monkeypatch):
+    def full_disk(self, *args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    out = tmp_path / "reports"
+    with pytest.raises(OutputError) as error:
+        with output_folder(out) as staging:
+            monkeypatch.setattr(Path, "write_text", full_disk)
+            write_text_atomic(staging / "report.md", "x")
+    assert str(error.value) == f"{out / 'report.md'}: cannot write (No space left on device)"
