@@ -1,12 +1,57 @@
-"""The one exception family of smds; the CLI turns these into one-line messages."""
+"""The one exception family of smds; the CLI turns these into one-line messages.
+
+A message is cut to MAX_MESSAGE_CHARS (its start and its end kept): a hostile file can make a
+message of megabytes (a term with three million parameters, a name of a megabyte), which is no
+longer a line anyone reads.
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+
+MAX_MESSAGE_CHARS = 1000
+_KEPT_END = 200  # characters of a cut message's end that are kept (what was expected)
+
+
+def cut_message(text: str, limit: int = MAX_MESSAGE_CHARS) -> str:
+    """``text`` if it is at most ``limit`` characters, else its start and end around a note of
+    how much was cut."""
+    if len(text) <= limit:
+        return text
+    end = min(_KEPT_END, limit // 4)
+    note = f" ... [{len(text):,} characters in all] ... "
+    return text[: max(0, limit - end - len(note))] + note + text[len(text) - end :]
+
+
+def brief(values: Sequence, limit: int = 8) -> str:
+    """A list for a message: its first ``limit`` values and how many there are in all."""
+    if len(values) <= limit:
+        return repr(list(values))
+    shown = ", ".join(repr(v) for v in list(values[:limit]))
+    return f"[{shown}, ... ({len(values):,} in all)]"
+
+
+def shown(value: object, limit: int = 60) -> str:
+    """``repr`` of a value for a message, cut to ``limit`` characters (a hostile file may hold a
+    name or number of megabytes)."""
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def brief_names(names: Sequence[object], limit: int = 8) -> str:
+    """Names for a message, unquoted: the first ``limit`` (each cut short) and how many more."""
+    listed = ", ".join(str(n) if len(str(n)) <= 40 else str(n)[:37] + "..." for n in list(names[:limit]))
+    return listed + (f", ... ({len(names):,} in all)" if len(names) > limit else "")
 
 
 class SmdsError(Exception):
     """Base of every error smds raises on purpose."""
+
+    def __init__(self, *args: object) -> None:
+        if args and isinstance(args[0], str):
+            args = (cut_message(args[0]), *args[1:])
+        super().__init__(*args)
 
 
 class FisFormatError(SmdsError):

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 MAX_SUBSETS = 4096
+MAX_VALUES = 1 << 22  # sample values held over all subsets (32 MB a table); past it, the sampled path
 
 
 @dataclass(frozen=True)
@@ -38,9 +39,11 @@ class ClipTables:
 
 
 def build_clip_tables(table: np.ndarray, sample_x: np.ndarray) -> ClipTables | None:
-    """The tables for a (sets, samples) membership table; None past MAX_SUBSETS subsets."""
+    """The tables for a (sets, samples) membership table; None past MAX_SUBSETS subsets or
+    MAX_VALUES sample values kept (the evaluator then aggregates the sampled sets instead)."""
     found: list[tuple[tuple[int, ...], np.ndarray]] = []
     stack = [((g,), table[g]) for g in range(table.shape[0]) if (table[g] > 0).any()][::-1]
+    held = table.size  # sample values of the subsets' shapes found or waiting (all kept to the end)
     while stack:
         members, shape = stack.pop()
         found.append((members, shape))
@@ -50,6 +53,9 @@ def build_clip_tables(table: np.ndarray, sample_x: np.ndarray) -> ClipTables | N
             joint = np.minimum(shape, table[g])
             if (joint > 0).any():
                 stack.append(((*members, g), joint))
+                held += joint.size
+                if held > MAX_VALUES:
+                    return None
     fields: dict[str, list] = {k: [] for k in ("members", "masks", "signs", "values", "area", "moment", "x_from")}
     for members, shape in sorted(found, key=lambda item: item[0]):
         keep = shape > 0

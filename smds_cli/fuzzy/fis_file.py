@@ -23,7 +23,7 @@ import re
 from collections.abc import Iterable
 from pathlib import Path
 
-from smds_cli.errors import FisFormatError, SmdsError
+from smds_cli.errors import FisFormatError, SmdsError, brief
 from smds_cli.files import write_text_atomic
 from smds_cli.fuzzy.fis_sections import FisFileWarning, Section, numbered_sections, quoted, split_sections, warn_file
 from smds_cli.fuzzy.matlab_values import excerpt, parse_matrix, parse_values, whole_number
@@ -149,7 +149,7 @@ def _fitted_parameters(shape: str, params: tuple[float, ...], n_inputs: int, whe
         return params
     extra = params[expected:]
     if any(value != 0 for value in extra):
-        warn_file(f"{where}: {shape} takes {expected} parameters; the rest, {list(extra)}, are ignored as MATLAB does")
+        warn_file(f"{where}: {shape} takes {expected} parameters; the rest, {brief(extra)}, are ignored as MATLAB does")
     return params[:expected]
 
 

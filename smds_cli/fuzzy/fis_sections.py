@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from smds_cli.errors import FisFormatError, SmdsWarning
 from smds_cli.fuzzy.matlab_values import excerpt
 
+_SPECIAL = re.compile(r"['%#]")
 _HEADER = re.compile(r"(System|Rules|Input|Output)(\d*)")
 
 
@@ -44,13 +45,14 @@ class Section:
 
 
 def strip_comment(line: str) -> str:
-    """The line up to its first ``%`` or ``#`` outside single quotes."""
+    """The line up to its first ``%`` or ``#`` outside single quotes (only quotes and comment
+    signs are visited: a line may hold megabytes)."""
     inside_quotes = False
-    for position, character in enumerate(line):
-        if character == "'":
+    for match in _SPECIAL.finditer(line):
+        if match.group() == "'":
             inside_quotes = not inside_quotes
-        elif character in "%#" and not inside_quotes:
-            return line[:position]
+        elif not inside_quotes:
+            return line[: match.start()]
     return line
 
 

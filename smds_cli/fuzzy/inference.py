@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from smds_cli.errors import InputDataError
 from smds_cli.fuzzy.clipped_centroid import clipped_centroid
 from smds_cli.fuzzy.defuzzify import defuzzify
 from smds_cli.fuzzy.input_checks import (
@@ -39,6 +40,14 @@ if TYPE_CHECKING:
     from smds_cli.fuzzy.system import FuzzySystem
 
 CHUNK_ROWS = 16384  # rows per pass: small enough that the term matrix stays in cache
+# Memory is bounded whatever the system and the batch: each working array of a pass (the literal
+# matrix, the firing strengths, an aggregated block) holds at most BATCH_VALUES values (64 MB),
+# fewer rows per pass where a system has many rules, terms or output samples; results do not
+# depend on how the rows are cut. What the caller asks to keep (the outputs, and the firing
+# strengths of evaluate_detailed) is checked against MAX_RESULT_VALUES before it is allocated.
+BATCH_VALUES = 1 << 23
+MAX_RESULT_VALUES = 50_000_000
+FEW_ROWS = 1024  # below this many rows a pass, rules are fired input by input, not rule by rule
 
 
 @dataclass(frozen=True)
@@ -82,7 +91,14 @@ def _fire(
     if rows.shape[0] == 0:
         return strengths
     and_rules = compiled.and_rules
-    if and_rules.all() and rows.shape[1] > 1:
+    if and_rules.all() and rows.shape[1] > 1 and literals.shape[1] < FEW_ROWS:
+        # Input by input over all rules at once: with few rows a pass, a call per rule would cost
+        # more than the arithmetic. The same products in the same order as rule by rule.
+        combine = np.minimum if system.and_method == "min" else np.multiply
+        strengths[...] = literals[rows[:, 0]]
+        for i in range(1, rows.shape[1]):
+            combine(strengths, literals[rows[:, i]], out=strengths)
+    elif and_rules.all() and rows.shape[1] > 1:
         # Rule by rule into ``out``: a call per rule costs less than copying gathered rows.
         combine = np.minimum if system.and_method == "min" else np.multiply
         for r, literal_rows in enumerate(compiled.antecedent_lists):
@@ -139,6 +155,9 @@ def _set_strengths(plan: OutputPlan, firing: np.ndarray) -> np.ndarray:
     """(sets, n): each implied set's strength, the strongest of the rules feeding it."""
     strengths = np.empty((len(plan.group_rules), firing.shape[1]))
     for g, rules in enumerate(plan.group_rules):
+        if rules.size > 8:  # one call for many rules (the maximum is exact: the same values)
+            np.max(firing[rules], axis=0, out=strengths[g])
+            continue
         strengths[g] = firing[rules[0]]
         for r in rules[1:]:
             np.maximum(strengths[g], firing[r], out=strengths[g])
@@ -169,7 +188,8 @@ def _mamdani_output(system: FuzzySystem, plan: OutputPlan, firing: np.ndarray) -
 
     1. Strength of each implied set: the strongest rule feeding it.
     2. Group the cases by the sets active for them.
-    3. Per group, aggregate on the span of sample points the active sets reach, defuzzify there.
+    3. Per group, aggregate on the span of sample points the active sets reach (in blocks of at
+       most BATCH_VALUES values), defuzzify there.
     """
     n = firing.shape[1]
     result = np.full(n, np.nan)
@@ -178,17 +198,19 @@ def _mamdani_output(system: FuzzySystem, plan: OutputPlan, firing: np.ndarray) -
     strengths = _set_strengths(plan, firing)
     if plan.clip is not None:
         return clipped_centroid(plan.clip, strengths, *pattern_runs(strengths > 0))
-    for groups, cases in _patterns(strengths > 0):
+    for groups, all_cases in _patterns(strengths > 0):
         members = np.flatnonzero(groups)
         low = plan.group_span[members, 0].min()
         high = plan.group_span[members, 1].max()
-        aggregated = np.zeros((cases.size, high - low))
-        for g in members:
-            start, stop = plan.group_span[g]
-            _aggregate_into(
-                system, aggregated[:, start - low : stop - low], strengths[g, cases], plan.group_table[g, start:stop]
-            )
-        result[cases] = defuzzify(system.defuzzification, plan.sample_x[low:high], aggregated)
+        block = max(1, BATCH_VALUES // max(high - low, 1))  # cases per aggregated block
+        for first in range(0, all_cases.size, block):
+            cases = all_cases[first : first + block]
+            aggregated = np.zeros((cases.size, high - low))
+            for g in members:
+                start, stop = plan.group_span[g]
+                table_row = plan.group_table[g, start:stop]
+                _aggregate_into(system, aggregated[:, start - low : stop - low], strengths[g, cases], table_row)
+            result[cases] = defuzzify(system.defuzzification, plan.sample_x[low:high], aggregated)
     return result
 
 
@@ -210,15 +232,39 @@ def _sugeno_output(
     return np.where(total == 0, np.nan, result)
 
 
+def rows_per_pass(system: FuzzySystem) -> int:
+    """How many rows one pass evaluates: CHUNK_ROWS, or fewer where the literal matrix or the
+    firing strengths (one value per term or rule and row) would pass BATCH_VALUES."""
+    widest = max(len(system.rules), 2 * system.compiled.n_terms + 2, 1)
+    return max(1, min(CHUNK_ROWS, BATCH_VALUES // widest))
+
+
+def check_result_size(system: FuzzySystem, n: int, keep_firing: bool) -> None:
+    """Refuse, before allocating it, a result of more than MAX_RESULT_VALUES values: the outputs
+    (n x outputs) or the firing strengths kept for evaluate_detailed (n x rules)."""
+    kept = [("outputs", len(system.outputs), "outputs", "")]
+    if keep_firing:
+        kept.append(("rules", len(system.rules), "firing strengths", "; evaluate keeps no firing strengths"))
+    for unit, width, what, hint in kept:
+        if n * width > MAX_RESULT_VALUES:
+            raise InputDataError(
+                f"{n:,} cases x {width:,} {unit} of {system.name!r} are {n * width:,} {what}, more than the "
+                f"{MAX_RESULT_VALUES:,} one call returns: evaluate fewer cases at a time{hint}"
+            )
+
+
 def _evaluate_arrays(system: FuzzySystem, array: np.ndarray, keep_firing: bool) -> tuple[np.ndarray, np.ndarray | None]:
-    """Outputs (n, outputs) with NaN where no rule fired, and firing strengths (rules, n) if kept."""
+    """Outputs (n, outputs) with NaN where no rule fired, and firing strengths (rules, n) if kept;
+    the rows go in passes of :func:`rows_per_pass`, so the working memory is bounded."""
     compiled = system.compiled
     n = array.shape[0]
+    check_result_size(system, n, keep_firing)
+    step = rows_per_pass(system)
     outputs = np.empty((n, len(system.outputs)))
     firing_all = np.empty((len(system.rules), n)) if keep_firing else None
-    buffer = None if keep_firing else np.empty((len(system.rules), min(n, CHUNK_ROWS)))
-    for start in range(0, n, CHUNK_ROWS):
-        chunk_t = np.ascontiguousarray(array[start : start + CHUNK_ROWS].T)
+    buffer = None if keep_firing else np.empty((len(system.rules), min(n, step)))
+    for start in range(0, n, step):
+        chunk_t = np.ascontiguousarray(array[start : start + step].T)
         stop = start + chunk_t.shape[1]
         out = firing_all[:, start:stop] if keep_firing else buffer[:, : stop - start]
         firing = _fire(system, compiled, _literal_matrix(compiled, chunk_t), out=out)

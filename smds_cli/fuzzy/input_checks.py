@@ -16,11 +16,14 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections import Counter
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Literal, get_args
 
 import numpy as np
+import pandas as pd
 
-from smds_cli.errors import InputDataError, InputRangeWarning, NoRuleFiredWarning
+from smds_cli.errors import InputDataError, InputRangeWarning, NoRuleFiredWarning, brief_names, shown
 
 if TYPE_CHECKING:
     from smds_cli.fuzzy.system import FuzzySystem
@@ -30,12 +33,60 @@ OUT_OF_RANGE_POLICIES: tuple[str, ...] = get_args(OutOfRangePolicy)
 _DONE = {"matlab": "evaluated as they are", "clip": "clipped to the range", "nan": "outputs set to NaN"}
 
 
-def check_inputs(system: FuzzySystem, inputs: np.ndarray) -> np.ndarray:
-    """The inputs as a float array (n, number of inputs), every value finite."""
+def _by_name(system: FuzzySystem, inputs: pd.DataFrame | pd.Series | Mapping) -> np.ndarray:
+    """The columns of a DataFrame, the entries of a Series (one case) or the values of a dict
+    (a number or a sequence per input) as an (n, inputs) float array in the system's input
+    order, matched by name: a missing, unknown or repeated name is an error naming it (a column
+    taken by position would silently feed one input's values to another)."""
+    names = [v.name for v in system.inputs]
+    if isinstance(inputs, pd.DataFrame):
+        given, what = list(inputs.columns), "column"
+    elif isinstance(inputs, pd.Series):
+        given, what = list(inputs.index), "entry"
+    else:
+        given, what = list(inputs.keys()), "key"
+    known = f"(the system's inputs are {brief_names(names)})"
+    repeated = [n for n, count in Counter(given).items() if count > 1]
+    if repeated:
+        raise InputDataError(f"input {what} {shown(repeated[0])} is given more than once {known}")
+    wanted, present = set(names), set(given)
+    missing = [n for n in names if n not in present]
+    if missing:
+        raise InputDataError(f"missing input {what} {shown(missing[0])} {known}")
+    unknown = [n for n in given if n not in wanted]
+    if unknown:
+        raise InputDataError(f"unknown input {what} {shown(unknown[0])} {known}")
+    columns = []
+    for name in names:
+        value = inputs[name] if not isinstance(inputs, pd.Series) else [inputs[name]]
+        try:
+            column = np.asarray(value.to_numpy() if isinstance(value, pd.Series) else value, dtype=float)
+        except (TypeError, ValueError, OverflowError) as error:
+            reason = shown(str(error).splitlines()[0] if str(error) else type(error).__name__, 120)
+            raise InputDataError(f"input {what} {name!r}: expected numbers, but got {reason[1:-1]}") from None
+        columns.append(column.reshape(-1) if column.ndim == 0 else column)
+    shapes = {column.shape for column in columns}
+    if len(shapes) > 1 or any(column.ndim != 1 for column in columns):
+        found = ", ".join(f"{n}: {c.shape}" for n, c in zip(names[:6], columns))
+        raise InputDataError(f"expected one number or one list of equal length per input, but got shapes {found}")
+    return np.column_stack(columns) if columns else np.empty((0, 0))
+
+
+def check_inputs(system: FuzzySystem, inputs: np.ndarray | pd.DataFrame | Mapping) -> np.ndarray:
+    """The inputs as a float array (n, number of inputs), every value finite.
+
+    A DataFrame's columns, a dict's keys and a Series' entries (one case) are matched to the
+    inputs by name; a plain array or list is taken in the system's input order.
+    """
+    if isinstance(inputs, (pd.DataFrame, pd.Series, Mapping)):
+        inputs = _by_name(system, inputs)
     try:
         array = np.asarray(inputs, dtype=float)
     except (TypeError, ValueError, OverflowError) as error:
-        raise InputDataError(f"expected an array of numbers for the inputs, but got {error}") from None
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise InputDataError(
+            f"expected an array of numbers for the inputs, but got {shown(reason, 120)[1:-1]}"
+        ) from None
     if array.ndim == 1 and array.size == len(system.inputs):
         array = array.reshape(1, -1)
     if array.ndim != 2 or array.shape[1] != len(system.inputs):

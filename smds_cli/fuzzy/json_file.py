@@ -34,9 +34,9 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from smds_cli.errors import FisFormatError, SmdsError
+from smds_cli.errors import FisFormatError, SmdsError, brief_names
 from smds_cli.files import write_text_atomic
-from smds_cli.fuzzy.system import MAX_POINTS, MIN_POINTS, FuzzySystem, Rule, Term, Variable
+from smds_cli.fuzzy.system import MAX_POINTS, MAX_RULE_CELLS, MIN_POINTS, FuzzySystem, Rule, Term, Variable
 from smds_cli.fuzzy.text_files import read_system_text
 
 FORMAT = "smds-fis"
@@ -79,11 +79,12 @@ def _shown(value: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _literal_out(variable: Variable, index: int) -> str | int:
-    """A rule literal by name where the reader maps the name back to this index, else by index."""
+def _literal_out(variable: Variable, index: int, indices: dict[str, int]) -> str | int:
+    """A rule literal by name where the reader maps the name back to this index, else by index;
+    ``indices`` is :func:`_first_indices` of the variable."""
     name = variable.terms[abs(index) - 1].name
     text = f"not {name}" if index < 0 else name
-    return text if _literal_index(variable, text) == index else index
+    return text if _literal_index(variable, text, indices) == index else index
 
 
 def system_to_dict(system: FuzzySystem) -> dict[str, Any]:
@@ -102,11 +103,21 @@ def system_to_dict(system: FuzzySystem) -> dict[str, Any]:
         return data
 
     rules = []
+    in_indices = [_first_indices(v) for v in system.inputs]
+    out_indices = [_first_indices(v) for v in system.outputs]
     for rule in system.rules:
         rules.append(
             {
-                "if": {v.name: _literal_out(v, i) for v, i in zip(system.inputs, rule.antecedent) if i != 0},
-                "then": {v.name: _literal_out(v, i) for v, i in zip(system.outputs, rule.consequent) if i != 0},
+                "if": {
+                    v.name: _literal_out(v, i, k)
+                    for v, i, k in zip(system.inputs, rule.antecedent, in_indices)
+                    if i != 0
+                },
+                "then": {
+                    v.name: _literal_out(v, i, k)
+                    for v, i, k in zip(system.outputs, rule.consequent, out_indices)
+                    if i != 0
+                },
                 "connective": rule.connective,
                 "weight": _number_out(rule.weight),
             }
@@ -226,37 +237,49 @@ def _variable_in(data: dict, where: str) -> Variable:
     return Variable(name, (low, high), tuple(terms), _get(data, "unit", where, str, ""))
 
 
-def _literal_index(variable: Variable, literal: Any) -> int | None:
+def _first_indices(variable: Variable) -> dict[str, int]:
+    """Each term name's 1-based index (the first, should two share the name), built once per
+    variable: looking names up in a list per rule literal costs terms x rules."""
+    indices: dict[str, int] = {}
+    for k, term in enumerate(variable.terms, start=1):
+        indices.setdefault(term.name, k)
+    return indices
+
+
+def _literal_index(variable: Variable, literal: Any, indices: dict[str, int] | None = None) -> int | None:
     """The signed 1-based term index a rule literal names, or None: an exact name first, then
-    "not NAME", then a whole-number index (negative for NOT)."""
+    "not NAME", then a whole-number index (negative for NOT). ``indices`` is
+    :func:`_first_indices` of the variable, when the caller has it."""
     index = _whole(literal)
     if index is not None:
         return index if abs(index) <= len(variable.terms) else None
     if not isinstance(literal, str):
         return None
-    names = [t.name for t in variable.terms]
+    indices = _first_indices(variable) if indices is None else indices
     for name in (literal, literal.strip()):
-        if name in names:
-            return names.index(name) + 1
+        if name in indices:
+            return indices[name]
     if literal.startswith("not "):
         for name in (literal[4:], literal[4:].strip()):
-            if name in names:
-                return -(names.index(name) + 1)
+            if name in indices:
+                return -indices[name]
     return None
 
 
-def _literal_in(variables: list[Variable], side: dict, where: str) -> tuple[int, ...]:
-    by_name = {v.name: v for v in variables}
+def _literal_in(variables: list[Variable], lookup: dict, side: dict, where: str) -> tuple[int, ...]:
+    """A rule side's term indices in variable order; ``lookup`` maps each variable's name to
+    (variable, :func:`_first_indices`), built once for all the rules."""
     _refuse_repeated(side, where)
     for name in side:
-        if name not in by_name:
-            raise FisFormatError(f"{where}: no variable {name!r} (expected one of {', '.join(by_name)})")
+        if name not in lookup:
+            names = [v.name for v in variables]
+            raise FisFormatError(f"{where}: no variable {_shown(name)} (expected one of {brief_names(names)})")
     indices = []
     for variable in variables:
         literal = side.get(variable.name, 0)
-        index = _literal_index(variable, literal)
+        index = _literal_index(variable, literal, lookup[variable.name][1])
         if index is None:
-            known = ", ".join(t.name for t in variable.terms) or "no terms"
+            known = brief_names([t.name for t in variable.terms]) or "no terms"
             raise FisFormatError(
                 f"{where}.{variable.name}: expected a term name, 'not NAME' or an index from 1 to "
                 f"{len(variable.terms)}, but got {_shown(literal)} ({variable.name!r} has {known})"
@@ -290,14 +313,23 @@ def _settings_in(data: dict, source: str) -> dict[str, Any]:
 
 
 def _rules_in(data: dict, inputs: list[Variable], outputs: list[Variable], source: str) -> list[Rule]:
+    listed = _get(data, "rules", f"{source}:", list)
+    cells = len(listed) * (len(inputs) + len(outputs))
+    if cells > MAX_RULE_CELLS:  # before reading them: each rule costs one entry per variable
+        raise FisFormatError(
+            f"{source}: rules: {len(listed):,} rules x {len(inputs) + len(outputs):,} variables are {cells:,} "
+            f"rule-table entries, more than the {MAX_RULE_CELLS:,} smds evaluates"
+        )
+    in_lookup = {v.name: (v, _first_indices(v)) for v in inputs}
+    out_lookup = {v.name: (v, _first_indices(v)) for v in outputs}
     rules = []
-    for r, rule in enumerate(_get(data, "rules", f"{source}:", list)):
+    for r, rule in enumerate(listed):
         where = f"{source}: rules[{r}]"
         _check_keys(rule, RULE_KEYS, where)
         rules.append(
             Rule(
-                _literal_in(inputs, _get(rule, "if", where, dict), f"{where}.if"),
-                _literal_in(outputs, _get(rule, "then", where, dict), f"{where}.then"),
+                _literal_in(inputs, in_lookup, _get(rule, "if", where, dict), f"{where}.if"),
+                _literal_in(outputs, out_lookup, _get(rule, "then", where, dict), f"{where}.then"),
                 _number_in(_get(rule, "weight", where, (int, float), 1.0), f"{where}.weight"),
                 _get(rule, "connective", where, str, "and"),
             )

@@ -17,7 +17,12 @@ from dataclasses import dataclass
 
 from smds_cli.errors import FisFormatError
 
-_TOKEN = re.compile(r"\s*(?:(\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?)|([A-Za-z_]\w*)|([-+*/(),]))")
+# A number, a name, an operator, or (group 4) any other character, which is an error: every
+# position matches, so one finditer pass reads the whole text.
+_TOKEN = re.compile(r"\s*(?:(\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?)|([A-Za-z_]\w*)|([-+*/(),])|(\S))")
+# A list of plain numbers (the usual parameter list): read in one split, as the parser would.
+_PLAIN = re.compile(r"[-+]?(?:\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?|Inf|inf|NaN|nan)")
+_SEPARATOR = re.compile(r"\s*,\s*|\s+")
 _NAMES = {"pi": math.pi, "Inf": math.inf, "inf": math.inf, "NaN": math.nan, "nan": math.nan}
 _MAX_DEPTH = 20
 
@@ -39,20 +44,19 @@ class _Token:
 
 
 def _tokens(text: str, where: str) -> list[_Token]:
+    """The tokens of ``text`` in one pass (linear in its length: a parameter line may hold
+    megabytes), or an error naming the first character that is none."""
     found: list[tuple[str, float, str, bool]] = []  # kind, value, text, white space before
-    position = 0
-    while text[position:].strip():
-        match = _TOKEN.match(text, position)
-        if not match:
-            bad = text[position:].strip()[:20]
+    for match in _TOKEN.finditer(text, 0, len(text.rstrip())):
+        number, name, operator, other = match.groups()
+        if other is not None:
+            bad = text[match.start(4) : match.start(4) + 20]
             raise FisFormatError(f"{where}: expected a number, pi or + - * / ( ), but got {bad!r} in {excerpt(text)}")
-        number, name, operator = match.groups()
         if name is not None and name not in _NAMES:
             raise FisFormatError(f"{where}: expected a number, but got {excerpt(name, 30)} (known names: pi, Inf, NaN)")
         value = float(number) if number is not None else _NAMES.get(name, math.nan)
         spaced = match.start(match.lastindex) > match.start()
         found.append(("number" if operator is None else operator, value, match.group().strip(), spaced))
-        position = match.end()
     spaced_after = [entry[3] for entry in found[1:]] + [True]
     return [
         _Token(kind, value, token, before, after) for (kind, value, token, before), after in zip(found, spaced_after)
@@ -129,8 +133,24 @@ class _Parser:
         return sign * value
 
 
+def _plain_numbers(text: str) -> tuple[float, ...] | None:
+    """The numbers of a list of signed numbers separated by spaces or commas (``0 -2.5, Inf``),
+    or None for anything else (``1 - 2``, ``pi/4``, ``1,,2``), which the parser reads. A sign
+    after a space and before a digit starts an element, as the parser's MATLAB rule says."""
+    stripped = text.strip()
+    if not stripped:
+        return ()
+    pieces = _SEPARATOR.split(stripped)
+    if all(_PLAIN.fullmatch(piece) for piece in pieces):
+        return tuple(map(float, pieces))
+    return None
+
+
 def parse_values(text: str, where: str) -> tuple[float, ...]:
     """The numbers of a MATLAB list written without its brackets, e.g. ``-pi/4 pi/4``."""
+    plain = _plain_numbers(text)
+    if plain is not None:
+        return plain
     return _Parser(_tokens(text, where), text, where).elements()
 
 

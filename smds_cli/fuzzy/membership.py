@@ -12,7 +12,7 @@ from typing import Literal, get_args
 
 import numpy as np
 
-from smds_cli.errors import SystemDefinitionError
+from smds_cli.errors import SystemDefinitionError, brief
 
 Shape = Literal[
     "trimf",
@@ -191,7 +191,7 @@ def membership(shape: str, x: np.ndarray, params: Sequence[float]) -> np.ndarray
     degrees = function(x, params)
     if shape not in TRAPEZOID_SHAPES and np.isnan(degrees).any():
         at = float(np.asarray(x, dtype=float).reshape(-1)[np.flatnonzero(np.isnan(degrees))[0]])
-        raise SystemDefinitionError(f"{shape} {list(params)} is not a number at x = {at!r}")
+        raise SystemDefinitionError(f"{shape} {brief(params)} is not a number at x = {at!r}")
     return degrees
 
 
@@ -217,24 +217,24 @@ def parameter_problems(shape: str, params: Sequence[float], n_inputs: int = 0) -
         return [f"expected a shape in {', '.join(SHAPES)}, but got {shape!r}"]
     expected = n_inputs + 1 if shape == "linear" else PARAMETER_COUNT[shape]
     if len(params) != expected:
-        return [f"{shape} takes {expected} parameters, but got {len(params)}: {list(params)}"]
+        return [f"{shape} takes {expected} parameters, but got {len(params)}: {brief(params)}"]
     if not all(map(is_real_number, params)):
-        return [f"{shape} parameters must be numbers, but got {list(params)}"]
+        return [f"{shape} parameters must be numbers, but got {brief(params)}"]
     values = np.asarray(params, dtype=float)
     if np.isnan(values).any():
-        return [f"{shape} parameters must be numbers, but got NaN in {list(params)}"]
+        return [f"{shape} parameters must be numbers, but got NaN in {brief(params)}"]
     problems = []
     finite = np.isfinite(values)
     if shape not in TRAPEZOID_SHAPES and not finite.all():
-        problems.append(f"{shape} parameters must be finite, but got {list(params)}")
+        problems.append(f"{shape} parameters must be finite, but got {brief(params)}")
     if (np.abs(values[finite]) > MAX_MAGNITUDE).any():
-        problems.append(f"{shape} parameters must lie within +-{MAX_MAGNITUDE:g}, but got {list(params)}")
+        problems.append(f"{shape} parameters must lie within +-{MAX_MAGNITUDE:g}, but got {brief(params)}")
     if shape in TRAPEZOID_SHAPES and any(later < earlier for earlier, later in zip(values, values[1:])):
-        problems.append(f"{shape} parameters must not decrease, but got {list(params)}")
+        problems.append(f"{shape} parameters must not decrease, but got {brief(params)}")
     if shape in ("gaussmf", "gauss2mf") and any(values[i] == 0 for i in ((0,) if shape == "gaussmf" else (0, 2))):
-        problems.append(f"{shape} needs a non-zero sigma, but got {list(params)}")
+        problems.append(f"{shape} needs a non-zero sigma, but got {brief(params)}")
     if shape == "gbellmf" and values[0] == 0:
-        problems.append(f"gbellmf needs a non-zero width a, but got {list(params)}")
+        problems.append(f"gbellmf needs a non-zero width a, but got {brief(params)}")
     return problems
 
 

@@ -7,13 +7,16 @@ antecedents hold 1-based term indices per input, negative for NOT and 0 for "don
 from __future__ import annotations
 
 import math
+from collections import Counter
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Literal
 
 import numpy as np
+import pandas as pd
 
-from smds_cli.errors import SystemDefinitionError
+from smds_cli.errors import SystemDefinitionError, brief, shown
 from smds_cli.fuzzy.compiled import CompiledSystem, compile_system
 from smds_cli.fuzzy.inference import Evaluation, evaluate
 from smds_cli.fuzzy.input_checks import OutOfRangePolicy
@@ -35,6 +38,12 @@ METHODS: dict[str, tuple[str, ...]] = {
     "aggregation": ("max", "sum", "probor"),
 }
 MIN_POINTS, MAX_POINTS = 2, 100_000  # output samples; MATLAB's default is 101
+# Sizes whose cost grows as a product, not with a file's length, so they are bounded apart: the
+# rule table (one term index per rule and variable: 10 million is 80 MB of indices, a JSON file
+# can leave don't-care entries out) and the output samples the evaluator tabulates (one row of
+# `points` values per implied set: 20 million is 160 MB).
+MAX_RULE_CELLS = 10_000_000
+MAX_SAMPLE_CELLS = 20_000_000
 DEFUZZIFICATION: dict[str, tuple[str, ...]] = {
     "mamdani": ("centroid", "bisector", "mom", "som", "lom"),
     "sugeno": ("wtaver", "wtsum"),
@@ -63,6 +72,11 @@ class Variable:
     range: tuple[float, float]
     terms: tuple[Term, ...]
     unit: str = ""
+
+    @cached_property
+    def repeated_names(self) -> frozenset[str]:
+        """Term names two or more terms share (MATLAB allows it; rules then say which by index)."""
+        return frozenset(name for name, count in Counter(t.name for t in self.terms).items() if count > 1)
 
     def term_index(self, name: str) -> int:
         """1-based index of the named term (the first, should two share the name), as MATLAB
@@ -111,8 +125,14 @@ class FuzzySystem:
         """The arrays the evaluator works on, built once per system."""
         return compile_system(self)
 
-    def evaluate(self, inputs: np.ndarray, out_of_range: OutOfRangePolicy = "matlab") -> np.ndarray:
+    def evaluate(
+        self, inputs: np.ndarray | pd.DataFrame | Mapping, out_of_range: OutOfRangePolicy = "matlab"
+    ) -> np.ndarray:
         """Crisp outputs, shape (n, number of outputs), for inputs of shape (n, number of inputs).
+
+        A DataFrame's columns (or a dict's keys, a Series' entries) are matched to the inputs by
+        name, whatever their order; a missing or unknown name is an error naming it. A plain
+        array is taken in the order of ``inputs``.
 
         ``out_of_range`` says what to do with an input outside its range: ``matlab`` evaluates
         it as it is (with a warning), ``clip`` evaluates the range's nearest end, ``nan`` gives
@@ -120,8 +140,11 @@ class FuzzySystem:
         """
         return evaluate(self, inputs, keep_firing=False, out_of_range=out_of_range).outputs
 
-    def evaluate_detailed(self, inputs: np.ndarray, out_of_range: OutOfRangePolicy = "matlab") -> Evaluation:
-        """Outputs with firing strengths and the no-rule-fired and out-of-range flags."""
+    def evaluate_detailed(
+        self, inputs: np.ndarray | pd.DataFrame | Mapping, out_of_range: OutOfRangePolicy = "matlab"
+    ) -> Evaluation:
+        """Outputs with firing strengths and the no-rule-fired and out-of-range flags; inputs as
+        :meth:`evaluate` takes them (by name from a DataFrame or dict)."""
         return evaluate(self, inputs, out_of_range=out_of_range)
 
     def rule_text(self, rule: Rule) -> str:
@@ -131,7 +154,7 @@ class FuzzySystem:
 
 def _literal(variable: Variable, index: int) -> str:
     term = variable.terms[abs(index) - 1].name
-    if sum(t.name == term for t in variable.terms) > 1:  # MATLAB allows repeated names
+    if term in variable.repeated_names:  # MATLAB allows repeated names
         term = f"{term} (set {abs(index)})"
     return f"{variable.name} is {'not ' if index < 0 else ''}{term}"
 
@@ -150,16 +173,16 @@ def name_problems(what: str, name: object) -> list[str]:
     holds one setting a line, so a name is a non-empty string without quotes or control
     characters (newlines, tabs)."""
     if not isinstance(name, str) or not name:
-        return [f"{what} must be a non-empty string, but got {name!r}"]
+        return [f"{what} must be a non-empty string, but got {shown(name)}"]
     bad = sorted({c for c in name if c == "'" or ord(c) < 32 or ord(c) == 127})
     if bad:
-        return [f"{what} {name!r} must not contain quotes or control characters, but has {bad}"]
+        return [f"{what} {shown(name)} must not contain quotes or control characters, but has {brief(bad)}"]
     return []
 
 
 def _range_problems(where: str, bounds: tuple, allow_point: bool) -> list[str]:
     if len(bounds) != 2 or not all(map(is_real_number, bounds)):
-        return [f"{where} needs a range [low, high] of two numbers, but got {list(bounds)}"]
+        return [f"{where} needs a range [low, high] of two numbers, but got {brief(bounds)}"]
     low, high = bounds
     relation = "low <= high" if allow_point else "low < high"
     if not all(math.isfinite(v) and abs(v) <= MAX_MAGNITUDE for v in bounds) or not (
@@ -202,7 +225,7 @@ def _rule_problems(system: FuzzySystem) -> list[str]:
             continue
         indices = rule.antecedent + rule.consequent
         if not all(map(_is_index, indices)):
-            problems.append(f"{where} term indices must be whole numbers, but got {list(indices)}")
+            problems.append(f"{where} term indices must be whole numbers, but got {brief(indices)}")
             continue
         for variable, index in zip(system.inputs + system.outputs, indices):
             if abs(index) > len(variable.terms):
@@ -230,17 +253,54 @@ def _settings_problems(system: FuzzySystem) -> list[str]:
     return problems
 
 
+def implied_sets(system: FuzzySystem, output: int) -> int:
+    """How many implied sets the evaluator tabulates for an output: one per distinct consequent
+    term under max aggregation (rules sharing a term merge), else one per rule feeding it."""
+    consequents = [rule.consequent[output] for rule in system.rules if len(rule.consequent) > output]
+    feeding = [c for c in consequents if c != 0]
+    try:
+        return len(set(feeding)) if system.aggregation == "max" else len(feeding)
+    except TypeError:  # unhashable indices: _rule_problems reports them
+        return len(feeding)
+
+
+def size_problems(system: FuzzySystem) -> list[str]:
+    """A rule table or sample table past MAX_RULE_CELLS / MAX_SAMPLE_CELLS (checked first, before
+    any work that grows with them)."""
+    cells = len(system.rules) * (len(system.inputs) + len(system.outputs))
+    if cells > MAX_RULE_CELLS:
+        return [
+            f"{len(system.rules):,} rules x {len(system.inputs) + len(system.outputs):,} variables are {cells:,} "
+            f"rule-table entries, more than the {MAX_RULE_CELLS:,} smds evaluates"
+        ]
+    if system.type != "mamdani" or not isinstance(system.points, int):
+        return []
+    sets = sum(implied_sets(system, o) for o in range(len(system.outputs)))
+    if sets * system.points > MAX_SAMPLE_CELLS:
+        return [
+            f"{sets:,} implied output sets x {system.points:,} points are {sets * system.points:,} sampled values, "
+            f"more than the {MAX_SAMPLE_CELLS:,} smds tabulates: use fewer points"
+        ]
+    return []
+
+
 def validate(system: FuzzySystem) -> list[str]:
-    """Every problem with the system, collected rather than stopping at the first."""
+    """Every problem with the system, collected rather than stopping at the first (a system too
+    large to evaluate is refused on that alone)."""
     if system.type not in DEFUZZIFICATION:
         return [f"type must be mamdani or sugeno, but got {system.type!r}"]
+    too_large = size_problems(system)
+    if too_large:
+        return too_large
     problems = _settings_problems(system)
     if not system.inputs or not system.outputs:
         problems.append("a system needs at least one input and one output")
     names = [v.name for v in system.inputs + system.outputs]
-    duplicates = sorted({n for n in names if names.count(n) > 1}, key=str)
+    duplicates = sorted((n for n, count in Counter(names).items() if count > 1), key=str)
     if duplicates:
-        problems.append(f"variable names must be unique, but {duplicates} appear more than once in {names}")
+        problems.append(
+            f"variable names must be unique, but {brief(duplicates)} appear more than once in {brief(names)}"
+        )
     for variable in system.inputs:
         problems += _variable_problems(variable, "input", len(system.inputs), sugeno_output=False)
     for variable in system.outputs:

@@ -1,10 +1,12 @@
-"""The out-of-range policies: MATLAB's (evaluate as it is), clip, NaN, or refuse."""
+"""The inputs: matched by name from a DataFrame or dict, by position from an array; the out-of-range
+policies: MATLAB's (evaluate as it is), clip, NaN, or refuse."""
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from smds_cli.errors import InputDataError, InputRangeWarning, NoRuleFiredWarning
-from smds_cli.fuzzy.inference import evaluate
+from smds_cli.fuzzy.inference import aggregated_membership, evaluate
 
 # Table 7's 900 gf / 0.07 cell: Fn_s = 900 / 0.14 = 6429 gf, past the 2800 gf range's end.
 OUTSIDE = np.array([[900.0, 6429.0], [300.0, 400.0]])
@@ -87,3 +89,71 @@ def test_nan_still_warns_where_no_rule_fired_inside_the_range():
     ]
     with pytest.warns(NoRuleFiredWarning, match="in 1 case"):  # and under the default policy, both
         _gap_system().evaluate(np.array([[-1.0], [1.0]]))
+
+
+# --- issue 17: inputs matched by name -----------------------------------------------------------
+# Truth: tests/fuzzy/reference.py (written from MATLAB's documented algorithm) at Ft_s = 300 gf,
+# Fn_s = 400 gf gives 57.3063 gf (README's `fis eval` example, 57.31); the same numbers the other
+# way round, Ft_s = 400 and Fn_s = 300, give 44.7461 gf, which is what a DataFrame whose columns
+# were taken by position returned.
+FT_300_FN_400_GF = 57.3062645011601
+FT_400_FN_300_GF = 44.74610244988864
+
+
+def test_the_reference_gives_the_truth_used_below(paper_system):
+    from tests.fuzzy.reference import evaluate_row
+
+    assert evaluate_row(paper_system, [300.0, 400.0]) == pytest.approx([FT_300_FN_400_GF], abs=1e-12)
+    assert evaluate_row(paper_system, [400.0, 300.0]) == pytest.approx([FT_400_FN_300_GF], abs=1e-12)
+
+
+BY_NAME = {
+    "dataframe, columns in the system's order": lambda: pd.DataFrame({"Ft_s": [300.0], "Fn_s": [400.0]}),
+    "dataframe, columns swapped": lambda: pd.DataFrame({"Fn_s": [400.0], "Ft_s": [300.0]}),
+    "dict of lists, keys swapped": lambda: {"Fn_s": [400.0], "Ft_s": [300.0]},
+    "dict of numbers": lambda: {"Fn_s": 400.0, "Ft_s": 300.0},
+    "series (one case)": lambda: pd.Series({"Fn_s": 400.0, "Ft_s": 300.0}),
+}
+
+
+@pytest.mark.parametrize("make", BY_NAME.values(), ids=BY_NAME.keys())
+def test_named_inputs_are_matched_by_name(paper_system, make):
+    assert paper_system.evaluate(make())[0, 0] == pytest.approx(FT_300_FN_400_GF, abs=1e-9)
+    assert paper_system.evaluate_detailed(make()).outputs[0, 0] == pytest.approx(FT_300_FN_400_GF, abs=1e-9)
+    assert paper_system.evaluate(make(), out_of_range="error")[0, 0] == pytest.approx(FT_300_FN_400_GF, abs=1e-9)
+
+
+def test_a_batch_by_name_equals_the_reference_row_by_row(paper_system):
+    from tests.fuzzy.reference import evaluate_row
+
+    rng = np.random.default_rng(3)
+    table = pd.DataFrame({"Fn_s": rng.uniform(0, 2800, 40), "Ft_s": rng.uniform(0, 900, 40)})
+    expected = [evaluate_row(paper_system, [ft, fn])[0] for ft, fn in zip(table["Ft_s"], table["Fn_s"])]
+    np.testing.assert_allclose(paper_system.evaluate(table)[:, 0], expected, rtol=1e-12, atol=1e-9)
+    x, mu = aggregated_membership(paper_system, table.iloc[:1])
+    _, by_position = aggregated_membership(paper_system, table[["Ft_s", "Fn_s"]].to_numpy()[:1])
+    np.testing.assert_array_equal(mu, by_position)
+
+
+def test_a_plain_array_is_taken_in_the_system_s_input_order(paper_system):
+    assert paper_system.evaluate(np.array([[400.0, 300.0]]))[0, 0] == pytest.approx(FT_400_FN_300_GF, abs=1e-9)
+    assert paper_system.evaluate([[300.0, 400.0]])[0, 0] == pytest.approx(FT_300_FN_400_GF, abs=1e-9)
+
+
+NAMED_PROBLEMS = {
+    "a missing column": (pd.DataFrame({"Fn_s": [400.0]}), "missing input column 'Ft_s'"),
+    "an unknown column": (pd.DataFrame({"Fn_s": [4.0], "Ft_s": [3.0], "W": [1.0]}), "unknown input column 'W'"),
+    "a misspelt key": ({"Fn_s": [4.0], "ft_s": [3.0]}, "missing input key 'Ft_s'"),
+    "a column twice": (pd.DataFrame([[1.0, 2.0, 3.0]], columns=["Ft_s", "Fn_s", "Ft_s"]), "'Ft_s' is given more"),
+    "lists of two lengths": ({"Fn_s": [4.0, 5.0], "Ft_s": [3.0]}, "one list of equal length per input"),
+    "a word": ({"Fn_s": ["heavy"], "Ft_s": [3.0]}, "input key 'Fn_s': expected numbers"),
+    "an infinity": (pd.DataFrame({"Fn_s": [np.inf], "Ft_s": [3.0]}), "'Fn_s' in row 1 is not a finite number"),
+}
+
+
+@pytest.mark.parametrize(("inputs", "message"), NAMED_PROBLEMS.values(), ids=NAMED_PROBLEMS.keys())
+def test_a_named_input_problem_is_one_line_naming_the_column(paper_system, inputs, message):
+    for call in (paper_system.evaluate, paper_system.evaluate_detailed):
+        with pytest.raises(InputDataError, match=message) as error:
+            call(inputs)
+        assert "\n" not in str(error.value)

@@ -66,3 +66,32 @@ def test_whole_numbers_and_brackets():
             whole_number(bad, "w", "NumMFs")
     with pytest.raises(FisFormatError, match=r"expected Range in brackets, such as \[0 1\], but got '0 1'"):
         parse_matrix("0 1", "w", "Range")
+
+
+# A plain list of signed numbers is read by one split instead of the parser (linear time on a
+# line of megabytes, issue 17); it must give exactly what the parser gives, whatever the
+# spacing, and leave everything else (an operator after a space, pi, a doubled comma) to it.
+PLAIN_NUMBER = st.sampled_from(["0", "1", "2.5", ".5", "5.", "1e3", "2E-1", "1e400", "Inf", "inf", "NaN", "nan"])
+SIGN = st.sampled_from(["", "", "-", "+"])
+SEPARATOR = st.sampled_from([" ", "  ", ",", ", ", " ,", "\t", " , "])
+
+
+@given(st.lists(st.tuples(SIGN, PLAIN_NUMBER), min_size=1, max_size=12), st.lists(SEPARATOR, min_size=12, max_size=12))
+def test_plain_lists_read_by_a_split_equal_the_parser(elements, separators):
+    from smds_cli.fuzzy.matlab_values import _Parser, _plain_numbers, _tokens
+
+    text = "".join(sign + number + separator for (sign, number), separator in zip(elements, separators)).rstrip(" ,\t")
+    expected = _Parser(_tokens(text, "here"), text, "here").elements()
+    fast = _plain_numbers(text)
+    assert fast is not None, text
+    assert len(fast) == len(expected) and all(
+        (math.isnan(a) and math.isnan(b)) or (a == b and math.copysign(1, a) == math.copysign(1, b))
+        for a, b in zip(fast, expected)
+    ), text
+
+
+@pytest.mark.parametrize("text", ["1 - 2", "1 -  2", "-pi/4", "1,,2", "1,", "2*3", "(1)", "1-2", "+-1", "1 e3"])
+def test_anything_but_a_plain_list_is_left_to_the_parser(text):
+    from smds_cli.fuzzy.matlab_values import _plain_numbers
+
+    assert _plain_numbers(text) is None
