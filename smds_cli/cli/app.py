@@ -15,7 +15,7 @@ from typer.core import TyperCommand
 
 from smds_cli import __version__
 from smds_cli.cli.console import OutputFormat, consoles
-from smds_cli.errors import SmdsError
+from smds_cli.errors import SmdsError, SmdsWarning, cut_message
 
 INTERRUPTED = "smds: interrupted; no output was left half-written"
 INTERRUPTED_EXIT = 130  # 128 + SIGINT, as shells report it
@@ -65,6 +65,13 @@ OutOption = Annotated[
 ]
 
 
+def one_line(message: str) -> str:
+    """A message as one line of readable length: the library's are already, and this is the
+    safety net for any that is not (line breaks become spaces; past MAX_MESSAGE_CHARS its
+    middle is cut)."""
+    return cut_message(" ".join(message.split("\n")))
+
+
 def handle_errors(command: Callable) -> Callable:
     """Turn library errors into one line on stderr and exit code 1, Ctrl-C into one line and
     exit code 130 (the outputs' temporaries are removed on the way out); show warnings as lines."""
@@ -72,22 +79,24 @@ def handle_errors(command: Callable) -> Callable:
     @functools.wraps(command)
     def wrapper(*args, **kwargs):
         with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
+            # Every smds warning is recorded (and shown once per message); others (numpy's,
+            # pandas') follow the process's filters, so `python -W error::RuntimeWarning` works.
+            warnings.simplefilter("always", SmdsWarning)
             try:
                 return command(*args, **kwargs)
             except SmdsError as error:
-                consoles.err.print(f"error: {error}", markup=False)
+                consoles.err.print(f"error: {one_line(str(error))}", markup=False)
                 raise typer.Exit(1) from None
             except OSError as error:
                 where = f"{error.filename}: " if error.filename else ""
-                consoles.err.print(f"error: {where}{error.strerror or error}", markup=False)
+                consoles.err.print(f"error: {one_line(where + str(error.strerror or error))}", markup=False)
                 raise typer.Exit(1) from None
             except KeyboardInterrupt:
                 signal.signal(signal.SIGINT, signal.SIG_IGN)  # we are leaving: a second Ctrl-C changes nothing
                 consoles.err.print(INTERRUPTED, markup=False)
                 raise typer.Exit(INTERRUPTED_EXIT) from None
             finally:
-                for message in dict.fromkeys(str(w.message) for w in caught):
+                for message in dict.fromkeys(one_line(str(w.message)) for w in caught):
                     consoles.err.print(f"warning: {message}", markup=False)
 
     return wrapper

@@ -9,6 +9,7 @@ import typer
 
 from smds_cli.cli.app import handle_errors
 from smds_cli.cli.console import GripChoice, PlotKind, consoles, progress_bar
+from smds_cli.errors import InputDataError
 from smds_cli.paper.plot_command import draw
 from smds_cli.paper.reproduce import reproduce
 
@@ -35,6 +36,23 @@ def reproduce_command(
     for name in report.files:
         consoles.err.print(f"wrote {out / name}", markup=False)
     consoles.err.print(f"the report: {out / 'report.md'}", markup=False)
+
+
+SurfaceInputsOption = Annotated[
+    str | None,
+    typer.Option(help="surface/heatmap: the two inputs across, A,B (default: the first two; others at mid-range)."),
+]
+ShownOutputOption = Annotated[
+    str | None, typer.Option(help="surface/heatmap/loop/comparison: the output shown (default: Sm_s, or the only one).")
+]
+
+
+def two_names(text: str, option: str) -> tuple[str, str]:
+    """Two comma-separated names from an option, such as ``Ft_s,Fn_s``."""
+    names = tuple(name.strip() for name in text.split(","))
+    if len(names) != 2 or not all(names):
+        raise InputDataError(f"{option}: expected two input names separated by a comma, but got {text!r}")
+    return names
 
 
 @handle_errors
@@ -65,13 +83,15 @@ def plot(
     baseline_s: Annotated[float | None, typer.Option(help="trial/margins: as smds analyze's (default 0.2 s).")] = None,
     hold_s: Annotated[float | None, typer.Option(help="trial/margins: as smds analyze's (default 0.2 s).")] = None,
     grip: Annotated[GripChoice | None, typer.Option(help="trial/margins: as smds analyze's (default mean).")] = None,
+    inputs: SurfaceInputsOption = None,
+    output: ShownOutputOption = None,
 ) -> None:
     """Draw one figure from a fuzzy system, a simulation CSV, a trial set or a benchmark run.
 
-    Each kind takes only its own options (memberships: --fis --variable; surface, heatmap:
-    --fis; loop: --fis --series --quantity; comparison: --fis --human --quantity; trial:
-    --trials --trial-id; margins: --trials --weight-gf --cof; benchmark: --episodes; trial and
-    margins also --baseline-s --hold-s --grip, analysed as smds analyze does).
+    Each kind takes only its own options (memberships: --fis --variable; surface, heatmap: --fis
+    --inputs --output; loop: --fis --series --quantity --output; comparison: --fis --human
+    --quantity --output; trial: --trials --trial-id; margins: --trials --weight-gf --cof;
+    benchmark: --episodes; trial and margins also --baseline-s --hold-s --grip, as analyze's).
 
     Example: smds plot surface --fis paper --out surface.png
     """
@@ -91,5 +111,7 @@ def plot(
         baseline_s=baseline_s,
         hold_s=hold_s,
         grip=None if grip is None else grip.value,
+        inputs=None if inputs is None else two_names(inputs, "--inputs"),
+        output=output,
     ):
         consoles.err.print(f"wrote {path}", markup=False)

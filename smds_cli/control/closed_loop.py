@@ -7,6 +7,7 @@ weight reaches its limit.
 
 from __future__ import annotations
 
+import numbers
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -26,6 +27,9 @@ from smds_cli.trials.margins import safety_margin_pct, tangential_force_gf
 GRASP_COFS = (0.07, 0.14, 0.21, 0.28, 0.35, 0.42, 0.49, 0.55, 0.65, 0.75)
 
 GRASP_COLUMNS = ["cof", "step", "time_s", "ft_gf", "fn_gf", "sm_gf", "sm_pct"]
+# The loop's step bound, whatever the limits: 10,000 steps of 0.2 s are over half an hour of
+# grasping (the paper's loops end within 60 steps), and 100,000 rows for ten CoFs.
+MAX_GRASP_STEPS = 10_000
 SUMMARY_COLUMNS = ["cof", "steps", "duration_s", "final_ft_gf", "final_fn_gf", "min_sm_gf", "min_sm_pct", "stopped_by"]
 
 
@@ -42,6 +46,10 @@ class GraspSettings:
     def __post_init__(self) -> None:
         positive = ("initial_grip_gf", "step_s", "grip_limit_gf", "weight_limit_gf")
         check_settings(self, InputDataError, positive, {"max_steps": 1})
+        if not isinstance(self.max_steps, numbers.Integral) or isinstance(self.max_steps, bool):
+            raise InputDataError(f"max_steps must be a whole number, but got {self.max_steps!r}")
+        if self.max_steps > MAX_GRASP_STEPS:
+            raise InputDataError(f"max_steps must be at most {MAX_GRASP_STEPS:,}, but got {self.max_steps:,}")
         if self.initial_grip_gf > self.grip_limit_gf:
             raise InputDataError(
                 f"initial_grip_gf must not exceed grip_limit_gf ({self.grip_limit_gf:g}), "
@@ -49,18 +57,25 @@ class GraspSettings:
             )
 
 
-def _step_record(cofs: np.ndarray, step: int, time_s: float, ft_gf, fn_gf, sm_gf) -> pd.DataFrame:
-    """One step of the loop for the CoFs still running: forces, margin and Sm% (eq. 7)."""
+def _series(steps: list[tuple[np.ndarray, int, float, np.ndarray, np.ndarray, np.ndarray]]) -> pd.DataFrame:
+    """The loop's steps (CoFs still running, step, time, Ft_s, Fn_s, Sm_s) as one table with
+    Sm% (eq. 7), or an error naming the first step whose Sm% is not a finite number (a grip so
+    small that 2 mu Sm / Ft_s overflows), never a numpy warning."""
+    cof, ft, fn, sm = (np.concatenate([s[k] for s in steps]) for k in (0, 3, 4, 5))
+    sizes = [s[0].size for s in steps]
+    step = np.repeat(np.array([s[1] for s in steps], dtype=np.int64), sizes)
+    time_s = np.repeat(np.array([s[2] for s in steps], dtype=float), sizes)
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        pct = safety_margin_pct(sm, ft, cof)
+    bad = np.flatnonzero(np.isfinite(sm) & ~np.isfinite(pct))
+    if bad.size:
+        k = bad[0]
+        raise InputDataError(
+            f"closed loop: at CoF {cof[k]:g}, step {step[k]}, the Sm% (eq. 7) of Sm_s {sm[k]:.4g} gf at Ft_s "
+            f"{ft[k]:.4g} gf is not a finite number: the initial grip is too small"
+        )
     return pd.DataFrame(
-        {
-            "cof": cofs,
-            "step": step,
-            "time_s": time_s,
-            "ft_gf": ft_gf,
-            "fn_gf": fn_gf,
-            "sm_gf": sm_gf,
-            "sm_pct": safety_margin_pct(sm_gf, ft_gf, cofs),
-        }
+        {"cof": cof, "step": step, "time_s": time_s, "ft_gf": ft, "fn_gf": fn, "sm_gf": sm, "sm_pct": pct}
     )
 
 
@@ -89,7 +104,8 @@ def simulate_grasp(
     column = margin_output_index(system, output)
     grip = np.full(frictions.size, settings.initial_grip_gf)
     running = np.ones(frictions.size, dtype=bool)
-    records = [_step_record(frictions, 0, 0.0, np.nan, grip, np.nan)]
+    nothing = np.full(frictions.size, np.nan)
+    records = [(frictions, 0, 0.0, nothing, grip.copy(), nothing)]
     outside = 0
     for step in range(1, settings.max_steps + 1):
         index = np.flatnonzero(running)
@@ -102,7 +118,7 @@ def simulate_grasp(
         evaluation = evaluate(system, slip_point_inputs(system, ft, grip[index]), warn=False, keep_firing=False)
         sm = evaluation.outputs[:, column]
         outside += int(evaluation.out_of_range.any(axis=1).sum())
-        records.append(_step_record(frictions[index], step, round(step * settings.step_s, 10), ft, grip[index], sm))
+        records.append((frictions[index], step, round(step * settings.step_s, 10), ft, grip[index], sm))
         if progress is not None:
             progress(step)
         grip[index] = grip[index] + sm
@@ -113,7 +129,7 @@ def simulate_grasp(
             InputRangeWarning,
             stacklevel=2,
         )
-    series = pd.concat(records, ignore_index=True)
+    series = _series(records)
     order = {cof: k for k, cof in enumerate(frictions)}
     series = series.sort_values(["cof", "step"], key=lambda c: c.map(order) if c.name == "cof" else c, kind="stable")
     return series.reset_index(drop=True)[GRASP_COLUMNS]

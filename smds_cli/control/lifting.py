@@ -26,6 +26,8 @@ from smds_cli.trials.margins import MAX_COF, MAX_WEIGHT_GF, safety_margin_pct, s
 PAPER_WEIGHTS_GF = (300.0, 500.0, 700.0, 900.0)
 PAPER_COFS = (0.75, 0.55, 0.28, 0.14, 0.07)
 
+MAX_GRID_POINTS = 1_000_000  # weights x CoFs of one lifting grid (Tables 7-8 have 20)
+
 LIFT_COLUMNS = ["weight_gf", "cof", "fn_gf", "sm_gf", "sm_pct", "outside_range"]
 
 
@@ -78,12 +80,33 @@ def slip_grips_gf(weights_gf: np.ndarray, cofs: np.ndarray, what: str = "cofs") 
 def check_lift(
     weights_gf: Sequence[float], cofs: Sequence[float], names: tuple[str, str] = ("weights", "cofs")
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The weights and CoFs of a lifting grid, checked: each in its range, and every slip grip
-    W / (2 mu) of the grid finite; errors name ``names`` (the command line's options)."""
+    """The weights and CoFs of a lifting grid, checked: each in its range, at most MAX_GRID_POINTS
+    pairs (the grid grows as their product), and every slip grip W / (2 mu) of the grid finite;
+    errors name ``names`` (the command line's options)."""
     weights = check_weights(weights_gf, names[0])
     frictions = check_cofs(cofs, names[1])
+    if weights.size * frictions.size > MAX_GRID_POINTS:
+        raise InputDataError(
+            f"{names[0]}, {names[1]}: {weights.size:,} weights x {frictions.size:,} CoFs are "
+            f"{weights.size * frictions.size:,} points, more than the {MAX_GRID_POINTS:,} of one lifting grid"
+        )
     slip_grips_gf(np.full(frictions.size, weights.max()), frictions, names[1])  # the largest W / (2 mu)
     return weights, frictions
+
+
+def margin_rates_pct(sm_gf: np.ndarray, weights_gf: np.ndarray, cofs: np.ndarray) -> np.ndarray:
+    """Sm% = 2 mu Sm / W x 100 (eq. 7) at each point, or an error naming the first weight so small
+    that it is not a finite number (1e-320 gf), never a numpy warning."""
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        pct = safety_margin_pct(sm_gf, weights_gf, cofs)
+    bad = np.flatnonzero(~np.isfinite(pct) & np.isfinite(sm_gf))
+    if bad.size:
+        k = bad[0]
+        raise InputDataError(
+            f"weights: the Sm% (eq. 7) of {_shown(weights_gf[k])} gf at CoF {_shown(cofs[k])}, "
+            f"2 mu Sm / W x 100 with Sm = {sm_gf[k]:.4g} gf, is not a finite number: the weight is too small"
+        )
+    return pct
 
 
 def lift_margins(
@@ -110,7 +133,7 @@ def lift_margins(
             "cof": frictions,
             "fn_gf": fn,
             "sm_gf": sm,
-            "sm_pct": safety_margin_pct(sm, weights, frictions),
+            "sm_pct": margin_rates_pct(sm, weights, frictions),
             "outside_range": evaluation.out_of_range.any(axis=1),
         },
         columns=LIFT_COLUMNS,

@@ -7,6 +7,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from smds_cli.errors import InputDataError, brief_names
+from smds_cli.fuzzy.membership import SUGENO_SHAPES
 from smds_cli.fuzzy.system import FuzzySystem, Variable
 from smds_cli.trials.logs import TrialLog
 from smds_cli.trials.margins import lowest_weighted_average, round_half_away
@@ -23,10 +25,15 @@ def _axes(ax, projection: str | None = None, size=(6.4, 4.0)):
 LABEL_GAP = 0.06  # share of the range two set names need side by side; closer ones stand upright
 
 
-def plot_memberships(variable: Variable, ax=None, points: int = 601):
+def plot_memberships(variable: Variable, ax=None, points: int = 601, input_names: tuple[str, ...] = ()):
     """A variable's sets over its range with their names (Figures 7-9). Names of sets closer
-    than the text needs (a designed system's output spikes) are written upright, not overlapped."""
+    than the text needs (a designed system's output spikes) are written upright, not overlapped.
+    A Sugeno output has no membership curves: its constant levels are drawn as spikes of height
+    1 (what each rule adds at full strength) and its linear ones written out (``input_names``
+    name their coefficients)."""
     ax = _axes(ax)
+    if variable.terms and all(term.shape in SUGENO_SHAPES for term in variable.terms):
+        return _plot_sugeno_output(variable, ax, input_names)
     low, high = variable.range
     x = np.linspace(low, high, points)
     inset = 0.03 * (high - low)  # keep labels of sets peaking at an end inside the axes
@@ -50,33 +57,123 @@ def plot_memberships(variable: Variable, ax=None, points: int = 601):
     return ax
 
 
-def control_surface(system: FuzzySystem, resolution: int = 41) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Inputs grid and output of a two-input system over its input ranges (one batch evaluation)."""
-    (first, second) = system.inputs
-    x = np.linspace(*first.range, resolution)
-    y = np.linspace(*second.range, resolution)
+MAX_LISTED_TERMS = 12  # linear output levels written out on a Sugeno output's figure
+
+
+def _linear_text(term, input_names: tuple[str, ...]) -> str:
+    *slopes, constant = term.params
+    names = input_names if len(input_names) == len(slopes) else [f"x{k + 1}" for k in range(len(slopes))]
+    parts = [f"{a:.4g} {name}" for a, name in zip(slopes, names) if a != 0][:4]
+    more = " + ..." if sum(a != 0 for a in slopes) > 4 else ""
+    return f"{term.name} = " + " + ".join(parts + [f"{constant:.4g}"]) + more
+
+
+def _plot_sugeno_output(variable: Variable, ax, input_names: tuple[str, ...]):
+    """A Sugeno output: constants as spikes at their level, linear levels listed in a note."""
+    constants = [t for t in variable.terms if t.shape == "constant"]
+    linear = [t for t in variable.terms if t.shape == "linear"]
+    levels = [t.params[0] for t in constants]
+    low, high = min([*levels, *variable.range]), max([*levels, *variable.range])
+    pad = 0.05 * (high - low) if high > low else 1.0
+    if constants:
+        ax.vlines(levels, 0, 1, linewidth=2.0)
+        ax.plot(levels, np.ones(len(levels)), "o")
+        for term in constants:
+            ax.annotate(term.name, (term.params[0], 1.03), ha="center", va="bottom", fontsize=8)
+    if linear:
+        listed = [_linear_text(t, input_names) for t in linear[:MAX_LISTED_TERMS]]
+        if len(linear) > MAX_LISTED_TERMS:
+            listed.append(f"... {len(linear) - MAX_LISTED_TERMS} more")
+        ax.text(0.02, 0.95, "linear levels:\n" + "\n".join(listed), transform=ax.transAxes, va="top", fontsize=7)
+    unit = f" ({variable.unit})" if variable.unit else ""
+    ax.set_xlabel(f"{variable.name}{unit}")
+    ax.set_ylabel("Degree (a constant level is a spike)")
+    ax.set_xlim(low - pad, high + pad)
+    ax.set_ylim(0, 1.3)
+    ax.set_title(f"Sugeno output {variable.name}: its levels (a Sugeno output has no membership functions)", fontsize=9)
+    return ax
+
+
+def _output_index(system: FuzzySystem, output: str | None) -> int:
+    """The output a surface shows: the one named ``output``, else Sm_s or the only output."""
+    names = [v.name for v in system.outputs]
+    wanted = output if output is not None else ("Sm_s" if "Sm_s" in names else None)
+    if wanted is None and len(names) == 1:
+        return 0
+    if wanted in names:
+        return names.index(wanted)
+    given = f"no output named {wanted!r}" if wanted is not None else "several outputs and none named Sm_s"
+    raise InputDataError(f"fuzzy system {system.name!r} has {given} (its outputs: {brief_names(names)}): name one")
+
+
+def surface_axes(system: FuzzySystem, inputs: tuple[str, str] | None = None) -> tuple[int, int]:
+    """The positions of the two inputs a surface spans: those named, else the first two."""
+    names = [v.name for v in system.inputs]
+    if len(names) < 2:
+        raise InputDataError(
+            f"fuzzy system {system.name!r} has {len(names)} input ({brief_names(names)}): a control surface "
+            "needs two (draw its sets with plot memberships)"
+        )
+    chosen = inputs or (names[0], names[1])
+    missing = [name for name in chosen if name not in names]
+    if missing or len(set(chosen)) != 2:
+        raise InputDataError(
+            f"expected two different inputs of {system.name!r} for the surface, but got {', '.join(chosen)} "
+            f"(its inputs: {brief_names(names)})"
+        )
+    return names.index(chosen[0]), names.index(chosen[1])
+
+
+def control_surface(
+    system: FuzzySystem, resolution: int = 41, inputs: tuple[str, str] | None = None, output: str | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Inputs grid and output of a system over two of its inputs' ranges (one batch
+    evaluation); any other input is held at the middle of its range."""
+    first, second = surface_axes(system, inputs)
+    column = _output_index(system, output)
+    x = np.linspace(*system.inputs[first].range, resolution)
+    y = np.linspace(*system.inputs[second].range, resolution)
     grid_x, grid_y = np.meshgrid(x, y)
-    z = system.evaluate(np.column_stack([grid_x.ravel(), grid_y.ravel()]))[:, 0].reshape(grid_x.shape)
+    cases = np.tile([(v.range[0] + v.range[1]) / 2.0 for v in system.inputs], (grid_x.size, 1))
+    cases[:, first], cases[:, second] = grid_x.ravel(), grid_y.ravel()
+    z = system.evaluate(cases)[:, column].reshape(grid_x.shape)
     return grid_x, grid_y, z
 
 
-def plot_control_surface(system: FuzzySystem, ax=None, style: str = "surface", resolution: int = 41):
-    """The control surface Sm_s(Ft_s, Fn_s) as a 3-D surface or a heat map (Figure 10)."""
-    grid_x, grid_y, z = control_surface(system, resolution)
-    (first, second), output = system.inputs, system.outputs[0]
+def plot_control_surface(
+    system: FuzzySystem,
+    ax=None,
+    style: str = "surface",
+    resolution: int = 41,
+    inputs: tuple[str, str] | None = None,
+    output: str | None = None,
+):
+    """The control surface Sm_s(Ft_s, Fn_s) as a 3-D surface or a heat map (Figure 10): of the
+    output named ``output`` (default Sm_s, or the only one) over the two ``inputs`` named (default
+    the first two); the others are held at the middle of their ranges, as the title says."""
+    grid_x, grid_y, z = control_surface(system, resolution, inputs, output)
+    first, second = (system.inputs[k] for k in surface_axes(system, inputs))
+    shown = system.outputs[_output_index(system, output)]
     label = lambda v: f"{v.name} ({v.unit})" if v.unit else v.name  # noqa: E731
     if style == "surface":
         ax = _axes(ax, projection="3d", size=(6.4, 5.0))
         ax.plot_surface(grid_x, grid_y, z, cmap="viridis", linewidth=0, antialiased=True)
-        ax.set_zlabel(label(output))
+        ax.set_zlabel(label(shown))
         ax.view_init(elev=28, azim=-125)
     else:
         ax = _axes(ax)
         mesh = ax.pcolormesh(grid_x, grid_y, z, cmap="viridis", shading="auto")
-        ax.figure.colorbar(mesh, ax=ax, label=label(output))
+        ax.figure.colorbar(mesh, ax=ax, label=label(shown))
     ax.set_xlabel(label(first))
     ax.set_ylabel(label(second))
-    ax.set_title(f"Control surface of {system.name}")
+    held = len(system.inputs) - 2
+    note = (
+        f"\n(the other {held} input{'s' if held > 1 else ''} at the middle of {'their' if held > 1 else 'its'} range)"
+    )
+    if held:
+        ax.set_title(f"Control surface of {system.name}{note}", fontsize=10)
+    else:
+        ax.set_title(f"Control surface of {system.name}")
     return ax
 
 

@@ -19,6 +19,7 @@ from smds_cli.trials.margins import round_half_away
 
 Format = Literal["table", "csv", "json", "markdown", "latex"]
 MAX_PAGE_COLUMNS = 10  # columns of small numbers that fit a portrait page in Markdown or LaTeX
+LARGEST_PRINTED = 1e15  # cells at least this large (or infinite) are shown in six significant digits
 
 
 def _cell(value: object) -> object:
@@ -62,6 +63,8 @@ def display(value: object, decimals: int = 0) -> str:
     if isinstance(value, (int, np.integer)):
         return str(int(value))
     if isinstance(value, (float, np.floating)):
+        if not math.isfinite(value) or abs(value) >= LARGEST_PRINTED:  # no 309-digit cells, no int(inf)
+            return f"{float(value):.6g}"
         rounded = float(round_half_away(value, 10.0**-decimals))
         return f"{rounded:.{decimals}f}" if decimals else str(int(rounded))
     return str(value)

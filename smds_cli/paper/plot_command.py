@@ -3,7 +3,9 @@ draw it with :mod:`smds_cli.output.figures` and write it to a file."""
 
 from __future__ import annotations
 
+import re
 import textwrap
+from collections import Counter
 from pathlib import Path
 from typing import Literal
 
@@ -15,8 +17,8 @@ from smds_cli.control.closed_loop import GRASP_COLUMNS, simulate_grasp
 from smds_cli.control.controllers import DEFAULT_CONTROLLERS, parse_controllers
 from smds_cli.control.scenarios import load_scenario
 from smds_cli.datasets import dataset_path, table1_margins
-from smds_cli.errors import InputDataError, TrialRejected
-from smds_cli.files import atomic_path
+from smds_cli.errors import InputDataError, TrialRejected, brief_names, shown
+from smds_cli.files import write_together
 from smds_cli.fuzzy.loading import load_fis
 from smds_cli.output.benchmark_figures import plot_benchmark
 from smds_cli.output.figures import (
@@ -46,10 +48,10 @@ ANALYSIS_OPTIONS = ("baseline_s", "hold_s", "grip")  # as smds analyze's, so a f
 # The options each kind uses; giving another is an error, not silently ignored.
 KIND_OPTIONS: dict[str, tuple[str, ...]] = {
     "memberships": ("fis", "variable"),
-    "surface": ("fis",),
-    "heatmap": ("fis",),
-    "loop": ("fis", "series", "quantity"),
-    "comparison": ("fis", "human", "quantity"),
+    "surface": ("fis", "inputs", "output"),
+    "heatmap": ("fis", "inputs", "output"),
+    "loop": ("fis", "series", "quantity", "output"),
+    "comparison": ("fis", "human", "quantity", "output"),
     "trial": ("trials", "trial_id", *ANALYSIS_OPTIONS),
     "margins": ("trials", "weight_gf", "cof", *ANALYSIS_OPTIONS),
     "benchmark": ("episodes",),
@@ -65,16 +67,36 @@ def check_figure_path(path: Path) -> Path:
 
 def save(ax, path: Path) -> Path:
     """Write the Axes' figure to ``path`` (format from the suffix), atomically."""
-    check_figure_path(path)
-    with atomic_path(path) as temporary:
-        ax.figure.savefig(temporary, format=path.suffix.lower().lstrip("."), dpi=110)
-    return path
+    return save_all([(ax, path)])[0]
 
 
-def _series(path: Path | None, fis: str) -> pd.DataFrame:
-    """The closed loop's series: run it, or read a ``smds simulate --mode grasp --format csv``."""
+def save_all(figures: list[tuple[object, Path]]) -> list[Path]:
+    """Write several figures as one: all of them or, on any failure, none (the old files stay)."""
+
+    def writer(ax, path: Path):
+        return lambda temporary: ax.figure.savefig(temporary, format=path.suffix.lower().lstrip("."), dpi=110)
+
+    for _, path in figures:
+        check_figure_path(path)
+    return write_together([(path, writer(ax, path)) for ax, path in figures])
+
+
+def file_stems(names: list[str]) -> list[str]:
+    """A file-name part per name: characters other than letters, digits, '.', '-' and '_' become
+    '_' (a variable named Sm/s must not name a folder), at most 60 of them, no leading dot, and
+    a number appended where two would be equal."""
+    stems = [re.sub(r"[^A-Za-z0-9._-]", "_", name)[:60].lstrip(".") or "variable" for name in names]
+    counts = Counter(stem.casefold() for stem in stems)  # equal up to case is one file on some disks
+    return [f"{stem}_{k}" if counts[stem.casefold()] > 1 else stem for k, stem in enumerate(stems, start=1)]
+
+
+def _series(path: Path | None, fis: str, output: str | None = None) -> pd.DataFrame:
+    """The closed loop's series: run it, or read a ``smds simulate --mode grasp --format csv``
+    (every value present finite)."""
     if path is None:
-        return simulate_grasp(load_fis(fis))
+        return simulate_grasp(load_fis(fis), output=output)
+    if output is not None:
+        raise InputDataError("--output: not used with --series (the series already holds the margins)")
     table = read_csv_table(path, InputDataError)
     missing = [c for c in GRASP_COLUMNS if c not in table.columns]
     if missing:
@@ -82,10 +104,13 @@ def _series(path: Path | None, fis: str) -> pd.DataFrame:
             f"{path}: missing column(s) {', '.join(missing)} (expected smds simulate --mode grasp output)"
         )
     numbers = table[GRASP_COLUMNS].apply(pd.to_numeric, errors="coerce")
-    bad = numbers.isna() & table[GRASP_COLUMNS].notna()
+    bad = (numbers.isna() & table[GRASP_COLUMNS].notna()) | np.isinf(numbers.to_numpy(float))
     if bad.to_numpy().any():
         row, column = np.argwhere(bad.to_numpy())[0]
-        raise InputDataError(f"{path}: row {row + 2}, column {GRASP_COLUMNS[column]}: expected a number")
+        found = shown(str(table[GRASP_COLUMNS[column]].iloc[row]))
+        raise InputDataError(
+            f"{path}: row {row + 2}, column {GRASP_COLUMNS[column]}: expected a finite number, but got {found}"
+        )
     if numbers.dropna(subset=["sm_gf"]).empty:
         raise InputDataError(f"{path}: no step with a margin to draw")
     return numbers
@@ -171,13 +196,17 @@ def draw(
     baseline_s: float | None = None,
     hold_s: float | None = None,
     grip: str | None = None,
+    inputs: tuple[str, str] | None = None,
+    output: str | None = None,
 ) -> list[Path]:
-    """Draw ``kind`` and write it to ``out``; memberships of every variable go to one file each.
-    Options the kind does not use must be None (KIND_OPTIONS); ``fis`` defaults to ``paper``,
-    ``quantity`` to ``sm_gf`` and the trial analysis's options to smds analyze's defaults."""
+    """Draw ``kind`` and write it to ``out``; memberships of every variable go to one file each,
+    written together (all or none). Options the kind does not use must be None (KIND_OPTIONS);
+    ``fis`` defaults to ``paper``, ``quantity`` to ``sm_gf``, a surface's ``inputs`` to the
+    system's first two and its ``output`` to Sm_s or the only one, and the trial analysis's
+    options to smds analyze's defaults."""
     given = dict(fis=fis, variable=variable, series=series, quantity=quantity, human=human, trials=trials,
                  trial_id=trial_id, weight_gf=weight_gf, cof=cof, episodes=episodes, baseline_s=baseline_s,
-                 hold_s=hold_s, grip=grip)  # fmt: skip
+                 hold_s=hold_s, grip=grip, inputs=inputs, output=output)  # fmt: skip
     if kind not in KIND_OPTIONS:
         raise InputDataError(f"expected a plot kind in {', '.join(KIND_OPTIONS)}, but got {kind!r}")
     unused = [name for name, value in given.items() if value is not None and name not in KIND_OPTIONS[kind]]
@@ -191,24 +220,33 @@ def draw(
     return _draw(kind, check_figure_path(Path(out)), **{**rest, **defaults})
 
 
+def _memberships(system, variable: str | None, out: Path) -> list[Path]:
+    """Every variable's sets (or the one named), one file each, all drawn before any is written."""
+    everything = system.inputs + system.outputs
+    chosen = [k for k, v in enumerate(everything) if variable in (None, v.name)]
+    if not chosen:
+        names = brief_names([v.name for v in everything])
+        raise InputDataError(f"no variable {shown(variable)} in {system.name} (it has {names})")
+    names = tuple(v.name for v in system.inputs)
+    if len(chosen) == 1:
+        return [save(plot_memberships(everything[chosen[0]], input_names=names), out)]
+    stems = file_stems([v.name for v in everything])
+    drawn = [(plot_memberships(everything[k], input_names=names), out.with_name(f"{out.stem}_{stems[k]}{out.suffix}"))
+             for k in chosen]  # fmt: skip
+    return save_all(drawn)
+
+
 def _draw(kind: str, out: Path, fis: str, variable, series, quantity: str, human, trials, trial_id, weight_gf, cof,
-          episodes, analysis: AnalysisOptions) -> list[Path]:  # fmt: skip
+          episodes, analysis: AnalysisOptions, inputs, output) -> list[Path]:  # fmt: skip
     if kind == "memberships":
-        system = load_fis(fis)
-        variables = [v for v in system.inputs + system.outputs if variable in (None, v.name)]
-        if not variables:
-            names = ", ".join(v.name for v in system.inputs + system.outputs)
-            raise InputDataError(f"no variable {variable!r} in {system.name} (it has {names})")
-        if len(variables) == 1:
-            return [save(plot_memberships(variables[0]), out)]
-        return [save(plot_memberships(v), out.with_name(f"{out.stem}_{v.name}{out.suffix}")) for v in variables]
+        return _memberships(load_fis(fis), variable, out)
     if kind in ("surface", "heatmap"):
-        return [save(plot_control_surface(load_fis(fis), style=kind), out)]
+        return [save(plot_control_surface(load_fis(fis), style=kind, inputs=inputs, output=output), out)]
     if kind == "loop":
-        return [save(plot_closed_loop(_series(series, fis), quantity), out)]
+        return [save(plot_closed_loop(_series(series, fis, output), quantity), out)]
     if kind == "comparison":
         table = read_human_table(human if human is not None else dataset_path("paper", "human_optimum.csv"))
-        return [save(plot_comparison(compare(load_fis(fis), table).points, quantity), out)]
+        return [save(plot_comparison(compare(load_fis(fis), table, output).points, quantity), out)]
     if kind == "trial":
         return [save(_trial_figure(trials, trial_id, analysis), out)]
     if kind == "benchmark":

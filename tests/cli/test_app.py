@@ -113,3 +113,87 @@ def test_no_progress_bar_or_blank_lines_on_stderr_off_a_terminal(run, tmp_path):
     assert result.exit_code == 0, result.output
     lines = result.stderr.splitlines()
     assert lines and all(line.strip() for line in lines) and not any("reading logs" in line for line in lines)
+
+
+# --- issue 17: numpy's warnings follow the process's filters; messages stay one readable line ---
+
+
+def test_a_library_warning_follows_the_process_s_filters(capsys):
+    # handle_errors used to record every warning under an "always" filter, so
+    # `python -W error::RuntimeWarning` could never see a numpy warning of a command.
+    import warnings
+
+    import numpy as np
+
+    from smds_cli.cli.app import handle_errors
+
+    overflow = handle_errors(lambda: np.float64(1e308) * 10)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        with pytest.raises(RuntimeWarning, match="overflow"):
+            overflow()
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        overflow()
+    assert "warning: overflow encountered in scalar multiply" in capsys.readouterr().err
+
+
+def test_any_error_is_printed_as_one_line_of_readable_length(capsys):
+    import typer
+
+    from smds_cli.cli.app import handle_errors
+    from smds_cli.errors import MAX_MESSAGE_CHARS
+
+    def failing():
+        raise OSError(2, "No such file or directory", "x" * 100_000 + "\nsecond line")
+
+    with pytest.raises(typer.Exit):
+        handle_errors(failing)()
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith("error: xxx") and line.endswith("No such file or directory")
+    assert len(line) <= len("error: ") + MAX_MESSAGE_CHARS
+
+
+def _readme_runs(tmp_path):
+    """The README's example of every command (lighter where the example is minutes of work: a
+    demo subset for analyze, 500 benchmark episodes)."""
+    from smds_cli.datasets import dataset_path
+
+    trial_set, _ = demo_subset(tmp_path / "set", count=20, weight_gf=None, cof=None)
+    cases = tmp_path / "cases.csv"
+    cases.write_text("Ft_s,Fn_s\n900,1607\n300,400\n")
+    human = dataset_path("paper", "human_optimum.csv")
+    out = tmp_path / "out"
+    return {
+        "simulate": ("simulate", "--format", "markdown"),
+        "simulate grasp": ("simulate", "--mode", "grasp"),
+        "compare": ("compare",),
+        "benchmark": ("benchmark", "--episodes", "500", "--format", "markdown"),
+        "analyze": ("analyze", trial_set, "--out", out / "analysis", "--format", "markdown", "--bootstrap", "200"),
+        "build-fis": ("build-fis", human, "--out", out / "smds.json", "--format", "markdown"),
+        "fis show": ("fis", "show", "paper"),
+        "fis convert": ("fis", "convert", "paper", out / "smds.fis"),
+        "fis eval": ("fis", "eval", "paper", "--inputs", cases, "--format", "csv"),
+        **{f"plot {kind}": ("plot", kind, "--out", out / f"{kind}.png") for kind in
+           ("memberships", "surface", "heatmap", "loop", "comparison", "trial", "margins")},
+    }  # fmt: skip
+
+
+README_EXAMPLES = (
+    ["simulate", "simulate grasp", "compare", "benchmark", "analyze", "build-fis", "fis show"]
+    + ["fis convert", "fis eval", *(f"plot {k}" for k in ("memberships", "surface", "heatmap", "loop", "comparison"))]
+    + ["plot trial", "plot margins"]
+)
+
+
+@pytest.mark.parametrize("name", README_EXAMPLES)
+def test_readme_examples_raise_no_numpy_warning(run, tmp_path, name):
+    # As `python -W error::RuntimeWarning -m smds_cli ...` runs them: any overflow, division by
+    # zero or invalid value numpy warns about becomes an exception, and the command fails.
+    import warnings
+
+    args = _readme_runs(tmp_path)[name]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        result = run(*args)
+    assert result.exit_code == 0 and result.exception is None, (name, result.output, result.exception)

@@ -74,3 +74,22 @@ def test_the_loop_never_asks_the_smds_past_its_limits(paper_system):
 def test_cofs_past_two_are_refused(paper_system):
     with pytest.raises(InputDataError, match="cofs: expected values up to 2, but got 1e\\+308"):
         simulate_grasp(paper_system, [1e308])
+
+
+def test_the_loop_has_a_stated_bound_on_its_steps():
+    # Issue 17: --max-steps 1e11 with limits of 1e300 never ended.
+    from smds_cli.control.closed_loop import MAX_GRASP_STEPS
+
+    with pytest.raises(InputDataError, match="max_steps must be at most 10,000, but got 100,000,000,000"):
+        GraspSettings(max_steps=100_000_000_000, grip_limit_gf=1e300, weight_limit_gf=1e300)
+    with pytest.raises(InputDataError, match="max_steps must be a whole number, but got 5.0"):
+        GraspSettings(max_steps=5.0)
+    assert MAX_GRASP_STEPS == 10_000
+
+
+def test_a_grip_too_small_for_its_sm_pct_is_one_error(paper_system):
+    # 2 mu Sm / Ft_s x 100 with Ft_s = 2 x 0.3 x 1e-320 gf overflows: an error, not inf and a warning.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(InputDataError, match="at CoF 0.3, step 1, the Sm% .* is not a finite number"):
+            simulate_grasp(paper_system, [0.3], GraspSettings(initial_grip_gf=1e-320))

@@ -101,3 +101,21 @@ def test_check_lift_names_the_options_it_is_given():
         check_lift([2e6], [0.5], ("--weights", "--cofs"))
     with pytest.raises(InputDataError, match="^--cofs: the slip grip W / "):
         check_lift([300, 900], [5e-324], ("--weights", "--cofs"))
+
+
+def test_a_weight_too_small_for_its_sm_pct_is_one_error(paper_system):
+    # Issue 17: --weights 1e-320 gave Sm% = inf and a traceback when displayed.
+    from smds_cli.control.lifting import simulate_lift
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(InputDataError, match="the Sm% .* of 1e-320 gf at CoF 0.75, .* the weight is too small"):
+            simulate_lift(paper_system, [1e-320], [0.75])
+
+
+def test_a_lifting_grid_has_a_stated_bound(paper_system):
+    from smds_cli.control.lifting import MAX_GRID_POINTS, check_lift
+
+    with pytest.raises(InputDataError, match="1,001 weights x 1,000 CoFs are 1,001,000 points"):
+        check_lift([300.0] * 1001, [0.5] * 1000)
+    assert MAX_GRID_POINTS == 1_000_000

@@ -163,3 +163,61 @@ def test_a_slip_force_off_every_scale_is_named_not_drawn():
     assert "slip force W/(2 mu) 1.5e+302 gf (off the scale)" in labels
     assert ax.get_ylim()[1] < 1000 and any(label.startswith("F_nm at lift-off") for label in labels)
     rendered(ax)
+
+
+# --- issue 17: systems the figures once met with a traceback -----------------------------------
+
+
+def _system(n_inputs: int, outputs=("y",)):
+    from smds_cli.fuzzy.system import FuzzySystem, Rule, Term, Variable
+
+    terms = (Term("lo", "trimf", (0.0, 0.0, 10.0)), Term("hi", "trimf", (0.0, 10.0, 10.0)))
+    inputs = tuple(Variable(f"x{i}", (0.0, 10.0), terms) for i in range(n_inputs))
+    outs = tuple(Variable(name, (0.0, 10.0), terms) for name in outputs)
+    rules = tuple(Rule(tuple(k if j == i else 0 for j in range(n_inputs)), (k,) * len(outs)) for i in range(n_inputs)
+                  for k in (1, 2))  # fmt: skip
+    return FuzzySystem("s", "mamdani", inputs, outs, rules)
+
+
+def test_a_surface_of_many_inputs_holds_the_others_at_mid_range():
+    # Truth: the grid's values are the system evaluated at (x3, x7) with every other input at 5,
+    # the middle of [0, 10], as the title says.
+    system = _system(10)
+    grid_x, grid_y, z = figures.control_surface(system, 5, inputs=("x3", "x7"))
+    cases = np.full((25, 10), 5.0)
+    cases[:, 3], cases[:, 7] = grid_x.ravel(), grid_y.ravel()
+    np.testing.assert_array_equal(z.ravel(), system.evaluate(cases)[:, 0])
+    ax = figures.plot_control_surface(system, style="heatmap", resolution=5, inputs=("x3", "x7"))
+    assert ax.get_xlabel() == "x3" and ax.get_ylabel() == "x7"
+    assert "the other 8 inputs at the middle of their range" in ax.get_title()
+    rendered(ax)
+
+
+def test_a_surface_needs_two_inputs_and_a_named_output():
+    from smds_cli.errors import InputDataError
+
+    with pytest.raises(InputDataError, match=r"has 1 input \(x0\): a control surface needs two"):
+        figures.plot_control_surface(_system(1))
+    with pytest.raises(InputDataError, match="several outputs and none named Sm_s"):
+        figures.plot_control_surface(_system(2, ("first", "second")))
+    two = _system(2, ("first", "Sm_s"))
+    _, _, z = figures.control_surface(two, 3)
+    _, _, first = figures.control_surface(two, 3, output="first")
+    cases = np.column_stack([a.ravel() for a in np.meshgrid(np.linspace(0, 10, 3), np.linspace(0, 10, 3))])
+    np.testing.assert_array_equal(z.ravel(), two.evaluate(cases)[:, 1])  # Sm_s by name, not output 0
+    np.testing.assert_array_equal(first.ravel(), two.evaluate(cases)[:, 0])
+    with pytest.raises(InputDataError, match="expected two different inputs"):
+        figures.control_surface(two, 3, inputs=("x0", "x0"))
+
+
+def test_a_sugeno_output_shows_its_levels():
+    from smds_cli.fuzzy.system import Term, Variable
+
+    output = Variable("y", (0.0, 0.0), (Term("flat", "constant", (2.0,)), Term("up", "linear", (0.5, 1.0))))
+    ax = figures.plot_memberships(output, input_names=("x",))
+    assert [t.get_text() for t in ax.texts if t.get_text() == "flat"] == ["flat"]
+    assert any("up = 0.5 x + 1" in t.get_text() for t in ax.texts)
+    (stems,) = ax.collections
+    assert stems.get_segments()[0].tolist() == [[2.0, 0.0], [2.0, 1.0]]  # a spike at the constant 2
+    assert "has no membership functions" in ax.get_title()
+    rendered(ax)

@@ -83,3 +83,10 @@ def test_split_parts_keep_every_key_column_even_a_numeric_one():
     assert all(list(part.columns[:2]) == ["controller", "cof_band"] for part in parts) and len(parts) == 2
     grid_like = pd.DataFrame({"CoF": ["0.50", "0.75"], **{f"{w} gf": ["1", "2"] for w in range(100, 1300, 100)}})
     assert all(part.columns[0] == "CoF" for part in split_columns(grid_like))
+
+
+def test_display_of_infinite_and_huge_numbers_is_short_text():
+    # Issue 17: a Sm% of inf (simulate --weights 1e-320) ended in int(inf), an OverflowError;
+    # a cell of 1e300 would be 301 digits.
+    assert [display(v) for v in (math.inf, -math.inf, 1e300, -2.5e16)] == ["inf", "-inf", "1e+300", "-2.5e+16"]
+    assert display(np.float64(999999999999999.0)) == "999999999999999"  # below 1e15: as before

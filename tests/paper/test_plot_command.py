@@ -63,3 +63,23 @@ def test_an_unreadable_log_is_one_error(two_trials):
         plot_command._trial_figure(folder, trial_id, AnalysisOptions())
     result = CliRunner().invoke(app, ["plot", "trial", "--trials", str(folder), "--out", str(folder / "t.png")])
     assert result.exit_code == 1 and result.stderr.startswith("error: ") and "Traceback" not in result.output
+
+
+def test_file_names_from_variable_names_are_safe_and_distinct():
+    # Issue 17: a variable named Sm/s made the figure's file name a folder that did not exist.
+    assert plot_command.file_stems(["Ft_s", "Sm/s", "Sm_s", "..x", "", "a" * 100]) == [
+        "Ft_s", "Sm_s_2", "Sm_s_3", "x", "variable", "a" * 60,
+    ]  # fmt: skip
+    assert plot_command.file_stems(["A", "a"]) == ["A_1", "a_2"]  # one file on a case-blind disk
+
+
+def test_a_loop_series_with_an_infinity_is_one_error(tmp_path):
+    series = tmp_path / "loop.csv"
+    series.write_text("cof,step,time_s,ft_gf,fn_gf,sm_gf,sm_pct\n0.3,0,0.0,,20.0,,\n0.3,1,0.2,12.0,20.0,21.2,inf\n")
+    with pytest.raises(
+        InputDataError, match=r"loop.csv: row 3, column sm_pct: expected a finite number, but got 'inf'"
+    ):
+        plot_command.draw("loop", tmp_path / "l.png", series=series)
+    assert not (tmp_path / "l.png").exists()
+    with pytest.raises(InputDataError, match="--output: not used with --series"):
+        plot_command.draw("loop", tmp_path / "l.png", series=series, output="Sm_s")
