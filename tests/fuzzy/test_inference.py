@@ -10,53 +10,17 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from smds_cli.errors import InputDataError, InputRangeWarning, NoRuleFiredWarning
-from smds_cli.fuzzy.defuzzify import defuzzify
 from smds_cli.fuzzy.inference import aggregated_membership, evaluate
 from smds_cli.fuzzy.system import FuzzySystem, Rule, Term, Variable
+from tests.fuzzy.reference import evaluate_row
 from tests.strategies import inputs_for, mamdani_systems
 
 
 def reference_evaluate(system: FuzzySystem, row: np.ndarray) -> list[float]:
-    """A deliberately plain Mamdani evaluator: every rule, every sample point, MATLAB's order."""
-    degrees = []
-    for rule in system.rules:
-        values = []
-        for variable, index, x in zip(system.inputs, rule.antecedent, row):
-            if index == 0:
-                values.append(1.0 if rule.connective == "and" else 0.0)
-                continue
-            mu = float(variable.terms[abs(index) - 1].membership(np.array([x]))[0])
-            values.append(1.0 - mu if index < 0 else mu)
-        if rule.connective == "and":
-            strength = min(values) if system.and_method == "min" else float(np.prod(values))
-        else:
-            strength = values[0]
-            for v in values[1:]:
-                strength = max(strength, v) if system.or_method == "max" else strength + v - strength * v
-        degrees.append(strength * rule.weight)
-    outputs = []
-    for o, variable in enumerate(system.outputs):
-        low, high = variable.range
-        x = low + (high - low) / (system.points - 1) * np.arange(system.points)
-        aggregated = np.zeros(system.points)
-        for rule, strength in zip(system.rules, degrees):
-            index = rule.consequent[o]
-            if index == 0:
-                continue
-            mu = variable.terms[abs(index) - 1].membership(x)
-            mu = 1.0 - mu if index < 0 else mu
-            implied = np.minimum(strength, mu) if system.implication == "min" else strength * mu
-            if system.aggregation == "max":
-                aggregated = np.maximum(aggregated, implied)
-            elif system.aggregation == "sum":
-                aggregated = aggregated + implied
-            else:
-                aggregated = aggregated + implied - aggregated * implied
-        if aggregated.sum() == 0:
-            outputs.append((low + high) / 2)
-        else:
-            outputs.append(float(defuzzify(system.defuzzification, x, aggregated[None, :])[0]))
-    return outputs
+    """The plain evaluator of tests/fuzzy/reference.py: MATLAB's documented algorithm written
+    with the math module alone, sharing no code with smds (the membership functions and
+    defuzzifiers included: a test that called smds's own would pass with a broken gbellmf)."""
+    return evaluate_row(system, [float(x) for x in row])
 
 
 def test_table7_centroid_at_900_gf_and_1607_gf(paper_system):

@@ -2,9 +2,9 @@
 from MATLAB's documented algorithm (tests/fuzzy/reference.py) to 1e-9, on random inputs.
 
 MathWorks' files are not ours to commit: set SMDS_MATLAB_EXAMPLES to a folder holding them
-(searched recursively; fuzzylite keeps copies under ``examples/original/*/matlab/``) and the
-test on the real ones is defined; without it there is no such test (nothing is skipped in a
-default run). The committed equivalents, written for smds with the same features
+(searched recursively; fuzzylite keeps copies under ``examples/original/*/matlab/``) to run the
+test on the real ones; without it each example's test is collected and shown as skipped, with
+the reason. The committed equivalents, written for smds with the same features
 (``tests/data/fis_corpus/matlab_*.fis``), always run, here as round trips and in
 test_hostile_files.py against the reference.
 """
@@ -26,25 +26,27 @@ EXAMPLES = ("shower", "juggler", "slbb", "slcp", "slcp1", "slcpp1", "sltbu", "sl
 EQUIVALENTS = sorted(p.name for p in CORPUS.glob("*.fis") if p.name.startswith(("matlab_", "sugeno_two")))
 
 
-def example_path(name: str) -> Path | None:
-    """``name``.fis under SMDS_MATLAB_EXAMPLES, preferring a copy under a folder "original"."""
+def example_path(name: str) -> Path:
+    """``name``.fis under SMDS_MATLAB_EXAMPLES, preferring a copy under a folder "original";
+    the test is skipped, saying why, when the variable is unset or its folder absent, and fails
+    when the folder is there without the file."""
     folder = os.environ.get("SMDS_MATLAB_EXAMPLES")
     if not folder:
-        return None
+        pytest.skip("MathWorks' example files are not committed: set SMDS_MATLAB_EXAMPLES to fuzzylite's examples/")
+    if not Path(folder).is_dir():
+        pytest.skip(f"SMDS_MATLAB_EXAMPLES={folder} is not a folder")
     found = sorted(Path(folder).rglob(f"{name}.fis"), key=lambda p: "original" not in p.parts)
-    return found[0] if found else None
+    assert found, f"{name}.fis not found under {folder}"
+    return found[0]
 
 
-if os.environ.get("SMDS_MATLAB_EXAMPLES"):
-
-    @pytest.mark.parametrize("name", EXAMPLES)
-    def test_matlab_example_loads_and_agrees_with_the_reference(name):
-        path = example_path(name)
-        assert path is not None, f"{name}.fis not found under {os.environ['SMDS_MATLAB_EXAMPLES']}"
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # slcp1 labels an MF line twice, and is read as MATLAB reads it
-            system = read_fis(path)
-        check_against_reference(system, random_rows(system, 200, seed=len(name)))
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_matlab_example_loads_and_agrees_with_the_reference(name):
+    path = example_path(name)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # slcp1 labels an MF line twice, and is read as MATLAB reads it
+        system = read_fis(path)
+    check_against_reference(system, random_rows(system, 200, seed=len(name)))
 
 
 @pytest.mark.parametrize("name", EQUIVALENTS)

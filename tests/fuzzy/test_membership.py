@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 import skfuzzy
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from smds_cli.errors import SystemDefinitionError
@@ -73,12 +73,10 @@ def _skfuzzy(shape, x, p):
 def test_agrees_with_scikit_fuzzy_between_breakpoints(term):
     """scikit-fuzzy implements the same MATLAB formulas; compare off the breakpoints and feet,
     where the two libraries' tie-breaking (x exactly on a breakpoint) may differ."""
-    if not all(np.isfinite(term.params)):
-        return
+    assume(all(np.isfinite(term.params)))  # scikit-fuzzy's trapmf takes no infinite feet
+    assume(not (term.shape == "trimf" and term.params[0] == term.params[1] == term.params[2]))  # a point
     x = np.linspace(-5, 15, 397) + 1e-7
     x = x[np.min(np.abs(x[:, None] - np.array(term.params)[None, :]), axis=1) > 1e-6]
-    if term.shape == "trimf" and term.params[0] == term.params[1] == term.params[2]:
-        return
     expected = _skfuzzy(term.shape, x, term.params)
     np.testing.assert_allclose(term.membership(x), expected, atol=1e-9)
 
