@@ -15,6 +15,7 @@ for it. The policies:
 from __future__ import annotations
 
 import math
+import numbers
 import warnings
 from collections import Counter
 from collections.abc import Mapping
@@ -31,6 +32,44 @@ if TYPE_CHECKING:
 OutOfRangePolicy = Literal["matlab", "clip", "nan", "error"]
 OUT_OF_RANGE_POLICIES: tuple[str, ...] = get_args(OutOfRangePolicy)
 _DONE = {"matlab": "evaluated as they are", "clip": "clipped to the range", "nan": "outputs set to NaN"}
+
+
+_NOT_REAL = {
+    "b": "true/false values",
+    "c": "complex numbers",
+    "M": "dates",
+    "m": "time spans",
+    "U": "text",
+    "S": "bytes",
+    "V": "raw records",
+}
+
+
+def real_numbers(value: object, what: str) -> np.ndarray:
+    """``value`` as a float array when it holds real numbers only, else one error saying what it
+    holds: numpy would silently read True as 1, drop a complex number's imaginary part, count a
+    date in nanoseconds or parse the text '300'."""
+    if isinstance(value, pd.Series):
+        if pd.api.types.is_bool_dtype(value.dtype) or not pd.api.types.is_numeric_dtype(value.dtype):
+            raise InputDataError(f"{what}: expected real numbers, but got a column of dtype {value.dtype}")
+        return value.to_numpy(dtype=float, na_value=np.nan)  # a missing value is then not finite
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError) as error:  # ragged lists
+        reason = shown(str(error).splitlines()[0] if str(error) else type(error).__name__, 120)
+        raise InputDataError(f"{what}: expected an array of numbers, but got {reason[1:-1]}") from None
+    if array.dtype.kind in "fiu":
+        return array.astype(float, copy=False)
+    if array.dtype.kind != "O":
+        found = _NOT_REAL.get(array.dtype.kind, f"values of dtype {array.dtype}")
+        raise InputDataError(f"{what}: expected real numbers, but got {found}")
+    for element in array.reshape(-1).tolist():
+        if isinstance(element, (bool, np.bool_)) or not isinstance(element, numbers.Real):
+            raise InputDataError(f"{what}: expected real numbers, but got {shown(element)}")
+    try:
+        return array.astype(float)
+    except OverflowError:  # a Python int past 1.8e308
+        raise InputDataError(f"{what}: expected numbers within +-1.8e308, but got a larger integer") from None
 
 
 def _by_name(system: FuzzySystem, inputs: pd.DataFrame | pd.Series | Mapping) -> np.ndarray:
@@ -59,11 +98,7 @@ def _by_name(system: FuzzySystem, inputs: pd.DataFrame | pd.Series | Mapping) ->
     columns = []
     for name in names:
         value = inputs[name] if not isinstance(inputs, pd.Series) else [inputs[name]]
-        try:
-            column = np.asarray(value.to_numpy() if isinstance(value, pd.Series) else value, dtype=float)
-        except (TypeError, ValueError, OverflowError) as error:
-            reason = shown(str(error).splitlines()[0] if str(error) else type(error).__name__, 120)
-            raise InputDataError(f"input {what} {name!r}: expected numbers, but got {reason[1:-1]}") from None
+        column = real_numbers(value, f"input {what} {shown(name)}")
         columns.append(column.reshape(-1) if column.ndim == 0 else column)
     shapes = {column.shape for column in columns}
     if len(shapes) > 1 or any(column.ndim != 1 for column in columns):
@@ -79,14 +114,11 @@ def check_inputs(system: FuzzySystem, inputs: np.ndarray | pd.DataFrame | Mappin
     inputs by name; a plain array or list is taken in the system's input order.
     """
     if isinstance(inputs, (pd.DataFrame, pd.Series, Mapping)):
-        inputs = _by_name(system, inputs)
-    try:
-        array = np.asarray(inputs, dtype=float)
-    except (TypeError, ValueError, OverflowError) as error:
-        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
-        raise InputDataError(
-            f"expected an array of numbers for the inputs, but got {shown(reason, 120)[1:-1]}"
-        ) from None
+        array = _by_name(system, inputs)
+    elif isinstance(inputs, np.ndarray) and inputs.dtype == np.float64:
+        array = inputs  # the common case, checked no further
+    else:
+        array = real_numbers(inputs, "inputs")
     if array.ndim == 1 and array.size == len(system.inputs):
         array = array.reshape(1, -1)
     if array.ndim != 2 or array.shape[1] != len(system.inputs):

@@ -47,7 +47,7 @@ def test_error_refuses_naming_the_value_and_the_range(paper_system, rows):
 def test_unknown_policy_and_non_numbers(paper_system):
     with pytest.raises(InputDataError, match="out-of-range policy must be one of matlab, clip, nan, error"):
         paper_system.evaluate(OUTSIDE, out_of_range="wrap")
-    with pytest.raises(InputDataError, match="expected an array of numbers"):
+    with pytest.raises(InputDataError, match="inputs: expected real numbers, but got text"):
         paper_system.evaluate([["a", 1.0]])
 
 
@@ -146,9 +146,24 @@ NAMED_PROBLEMS = {
     "a misspelt key": ({"Fn_s": [4.0], "ft_s": [3.0]}, "missing input key 'Ft_s'"),
     "a column twice": (pd.DataFrame([[1.0, 2.0, 3.0]], columns=["Ft_s", "Fn_s", "Ft_s"]), "'Ft_s' is given more"),
     "lists of two lengths": ({"Fn_s": [4.0, 5.0], "Ft_s": [3.0]}, "one list of equal length per input"),
-    "a word": ({"Fn_s": ["heavy"], "Ft_s": [3.0]}, "input key 'Fn_s': expected numbers"),
+    "a word": ({"Fn_s": ["heavy"], "Ft_s": [3.0]}, "input key 'Fn_s': expected real numbers, but got text"),
     "an infinity": (pd.DataFrame({"Fn_s": [np.inf], "Ft_s": [3.0]}), "'Fn_s' in row 1 is not a finite number"),
 }
+
+
+# numpy would read each of these as a number: True as 1, 300+1j as 300, a date in nanoseconds,
+# the text "300" as 300 (all gave 57.31 at "Ft_s = 300, Fn_s = 400").
+NOT_REAL = {
+    "true/false": (np.array([[True, False]]), "inputs: expected real numbers, but got true/false values"),
+    "complex": (np.array([[300 + 1j, 400]]), "inputs: expected real numbers, but got complex numbers"),
+    "dates": (np.array([[300, 400]], dtype="datetime64[ns]"), "inputs: expected real numbers, but got dates"),
+    "text": (np.array([["300", "400"]]), "inputs: expected real numbers, but got text"),
+    "a bool in a dict": ({"Ft_s": True, "Fn_s": 400.0}, "input key 'Ft_s': expected real numbers"),
+    "a text column": (pd.DataFrame({"Ft_s": ["300"], "Fn_s": [400.0]}), "input column 'Ft_s': expected real"),
+    "a category column": (pd.DataFrame({"Ft_s": pd.Categorical([300.0]), "Fn_s": [400.0]}), "dtype category"),
+    "an integer past 1.8e308": ([[300.0, 10**400]], "inputs: expected numbers within"),
+}
+NAMED_PROBLEMS |= NOT_REAL
 
 
 @pytest.mark.parametrize(("inputs", "message"), NAMED_PROBLEMS.values(), ids=NAMED_PROBLEMS.keys())
