@@ -336,3 +336,62 @@ def test_a_failure_inside_an_output_folder_names_the_target_not_the_staging(tmp_
             monkeypatch.setattr(Path, "write_text", full_disk)
             write_text_atomic(staging / "report.md", "x")
     assert str(error.value) == f"{out / 'report.md'}: cannot write (No space left on device)"
+
+
+# --- issue 17's fuzzing campaign: hostile targets -------------------------------------------------
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+SCENE = ["file", "folder", "link_to_file", "link_to_folder", "dangling_link", "fifo", "link_into_shipped_data"]
+PARTS = st.sampled_from([*SCENE, "new", "new.txt", "..", ".", "a" * 300, "odd\nname", "é ü", "-", ".hidden"])
+
+
+def _scene(root: Path) -> None:
+    (root / "file").write_text("a user's file\n")
+    (root / "folder").mkdir()
+    (root / "folder" / "inside.txt").write_text("inside\n")
+    (root / "link_to_file").symlink_to(root / "file")
+    (root / "link_to_folder").symlink_to(root / "folder", target_is_directory=True)
+    (root / "dangling_link").symlink_to(root / "nowhere")
+    os.mkfifo(root / "fifo")
+    (root / "link_into_shipped_data").symlink_to(SHIPPED_SMDS.parent, target_is_directory=True)
+
+
+def _scene_intact(root: Path, written: Path | None) -> None:
+    """Every part of the scene as made, but the one file the write replaced (a regular file)."""
+    for name in ("link_to_file", "link_to_folder", "dangling_link", "link_into_shipped_data"):
+        assert (root / name).is_symlink(), name
+    assert stat.S_ISFIFO((root / "fifo").lstat().st_mode)
+    kept = {root / "file": "a user's file\n", root / "folder" / "inside.txt": "inside\n"}
+    for path, text in kept.items():
+        if written is None or path.resolve() != written.resolve():
+            assert path.read_text() == text, path
+    leftovers = [p for p in root.rglob("*.tmp") if not p.is_symlink()]
+    assert leftovers == [], leftovers
+
+
+@settings(max_examples=300, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(st.lists(PARTS, min_size=1, max_size=3), st.sampled_from(["file", "files together", "folder", "check"]))
+def test_hostile_targets_are_written_whole_or_refused_in_one_line(tmp_path_factory, shipped_files_kept, parts, how):
+    root = tmp_path_factory.mktemp("scene")
+    _scene(root)
+    target = root.joinpath(*parts)
+    written = None
+    try:
+        if how == "file":
+            written = write_text_atomic(target, "new\n")
+        elif how == "files together":
+            written = write_texts_together([(target, "new\n"), (root / "second.txt", "two\n")])[0]
+        elif how == "folder":
+            with output_folder(target) as staging:
+                (staging / "t.csv").write_text("new\n")
+            written = target / "t.csv"
+        else:
+            check_output_file(target)
+    except OutputError as error:
+        assert "\n" not in str(error).replace("odd\nname", "") and ".tmp" not in str(error), str(error)
+        written = None
+    if written is not None:
+        assert written.is_file() and not written.is_symlink() and written.read_text() == "new\n"
+    _scene_intact(root, written)

@@ -30,6 +30,7 @@ GRASP_COLUMNS = ["cof", "step", "time_s", "ft_gf", "fn_gf", "sm_gf", "sm_pct"]
 # The loop's step bound, whatever the limits: 10,000 steps of 0.2 s are over half an hour of
 # grasping (the paper's loops end within 60 steps), and 100,000 rows for ten CoFs.
 MAX_GRASP_STEPS = 10_000
+MAX_GRASP_ROWS = 2_000_000  # CoFs x (max_steps + 1): the series a run may hold (about 110 MB)
 SUMMARY_COLUMNS = ["cof", "steps", "duration_s", "final_ft_gf", "final_fn_gf", "min_sm_gf", "min_sm_pct", "stopped_by"]
 
 
@@ -101,6 +102,11 @@ def simulate_grasp(
     system whose ranges end before the loop's limits is evaluated outside them, with a warning.
     """
     frictions = check_cofs(cofs)
+    if frictions.size * (settings.max_steps + 1) > MAX_GRASP_ROWS:
+        raise InputDataError(
+            f"cofs: {frictions.size:,} CoFs x {settings.max_steps + 1:,} steps could be "
+            f"{frictions.size * (settings.max_steps + 1):,} rows, more than the {MAX_GRASP_ROWS:,} of one run"
+        )
     column = margin_output_index(system, output)
     grip = np.full(frictions.size, settings.initial_grip_gf)
     running = np.ones(frictions.size, dtype=bool)

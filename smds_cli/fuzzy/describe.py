@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import pandas as pd
 
+from smds_cli.errors import SystemDefinitionError
 from smds_cli.fuzzy.fis_file import format_number
-from smds_cli.fuzzy.system import FuzzySystem, Variable
+from smds_cli.fuzzy.system import FuzzySystem, Variable, check_named_text
 
 
 def short_number(value: float) -> str:
@@ -74,7 +75,9 @@ def rule_grid(system: FuzzySystem) -> pd.DataFrame | None:
 
 
 def rules_table(system: FuzzySystem) -> pd.DataFrame:
-    """Every rule in words, numbered from 1 as MATLAB numbers them."""
+    """Every rule in words, numbered from 1 as MATLAB numbers them (refused, saying how long,
+    past MAX_TEXT_CHARS)."""
+    check_named_text(system, "its rules in words", SystemDefinitionError)
     return pd.DataFrame(
         {"rule": range(1, len(system.rules) + 1), "text": [system.rule_text(rule) for rule in system.rules]}
     )

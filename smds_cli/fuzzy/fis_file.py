@@ -28,7 +28,7 @@ from smds_cli.files import write_text_atomic
 from smds_cli.fuzzy.fis_sections import FisFileWarning, Section, numbered_sections, quoted, split_sections, warn_file
 from smds_cli.fuzzy.matlab_values import excerpt, parse_matrix, parse_values, whole_number
 from smds_cli.fuzzy.membership import PARAMETER_COUNT
-from smds_cli.fuzzy.system import FuzzySystem, Rule, Term, Variable, name_problems
+from smds_cli.fuzzy.system import MAX_TEXT_CHARS, FuzzySystem, Rule, Term, Variable, name_problems
 from smds_cli.fuzzy.text_files import read_system_text
 
 __all__ = ["FisFileWarning", "dumps", "format_number", "loads", "read_fis", "write_fis"]
@@ -109,7 +109,13 @@ def dumps(system: FuzzySystem) -> str:
         consequent = " ".join(str(i) for i in rule.consequent)
         connective = 1 if rule.connective == "and" else 2
         lines.append(f"{antecedent}, {consequent} ({format_number(rule.weight)}) : {connective}")
-    return "\n".join(lines) + "\n"
+    text = "\n".join(lines) + "\n"
+    if len(text) > MAX_TEXT_CHARS:  # rules as indices: no longer than the system's own size
+        raise FisFormatError(
+            f"{system.name!r}: as a .fis file it would be {len(text):,} characters, "
+            f"more than the {MAX_TEXT_CHARS:,} smds writes"
+        )
+    return text
 
 
 def _system_settings(section: Section, source: str) -> tuple[dict[str, str], dict[str, tuple[int, int]]]:

@@ -44,6 +44,12 @@ MIN_POINTS, MAX_POINTS = 2, 100_000  # output samples; MATLAB's default is 101
 # `points` values per implied set: 20 million is 160 MB).
 MAX_RULE_CELLS = 10_000_000
 MAX_SAMPLE_CELLS = 20_000_000
+# A name is written wherever a rule uses its variable or term (smds JSON, rules in words), so a
+# name of a megabyte in a file of thousands of rules would write gigabytes: names are at most
+# MAX_NAME_CHARS long (MATLAB's own identifiers stop at 63), and text written with names is
+# measured before it is made (MAX_TEXT_CHARS, what smds reads back as a system file).
+MAX_NAME_CHARS = 200
+MAX_TEXT_CHARS = 50_000_000
 DEFUZZIFICATION: dict[str, tuple[str, ...]] = {
     "mamdani": ("centroid", "bisector", "mom", "som", "lom"),
     "sugeno": ("wtaver", "wtsum"),
@@ -168,12 +174,38 @@ def rule_text(system: FuzzySystem, rule: Rule) -> str:
     return f"IF {joiner.join(conditions) or 'always'} THEN {', '.join(results)} ({weight})"
 
 
+def named_rules_chars(system: FuzzySystem, per_literal: int = 20, per_rule: int = 120) -> int:
+    """About how many characters the rules take written with names (a variable's name and its
+    term's per literal, ``per_literal`` more for quotes and layout, ``per_rule`` per rule): known
+    before any of it is written."""
+    total = per_rule * len(system.rules)
+    for variables, side in ((system.inputs, 0), (system.outputs, 1)):
+        for k, variable in enumerate(variables):
+            lengths = [len(variable.name) + len(term.name) + per_literal for term in variable.terms]
+            for rule in system.rules:
+                index = (rule.antecedent, rule.consequent)[side][k]
+                total += lengths[abs(index) - 1] if index else 0
+    return total
+
+
+def check_named_text(system: FuzzySystem, what: str, error: type) -> None:
+    """Refuse to write ``what`` (the rules with names) past MAX_TEXT_CHARS, saying how long."""
+    size = named_rules_chars(system)
+    if size > MAX_TEXT_CHARS:
+        raise error(
+            f"{system.name!r}: {what} would be about {size:,} characters, more than the {MAX_TEXT_CHARS:,} "
+            "smds writes (its names are repeated in every rule)"
+        )
+
+
 def name_problems(what: str, name: object) -> list[str]:
     """Why ``name`` cannot name a system, variable or term: a .fis file quotes names with ' and
     holds one setting a line, so a name is a non-empty string without quotes or control
     characters (newlines, tabs)."""
     if not isinstance(name, str) or not name:
         return [f"{what} must be a non-empty string, but got {shown(name)}"]
+    if len(name) > MAX_NAME_CHARS:
+        return [f"{what} must be at most {MAX_NAME_CHARS} characters, but has {len(name):,}: {shown(name)}"]
     bad = sorted({c for c in name if c == "'" or ord(c) < 32 or ord(c) == 127})
     if bad:
         return [f"{what} {shown(name)} must not contain quotes or control characters, but has {brief(bad)}"]

@@ -174,3 +174,74 @@ def test_own_files_links_and_fifos_are_never_targets(run, targets, case):
     tmp = targets["tmp"]
     assert (tmp / "link.csv").is_symlink() and (tmp / "mine.csv").read_text() == "a user's file\n"
     assert stat.S_ISFIFO((tmp / "fifo.png").stat().st_mode) and (tmp / "paper").is_symlink()
+
+
+# --- issue 17's fuzzing campaign: awkward option values ------------------------------------------
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+AWKWARD = ["0", "-1", "1e-320", "5e-324", "1e-300", "0.3", "2", "2.0000001", "1e6", "1e308", "1e400", "inf", "-inf",
+           "nan", "", " ", "abc", "0x10", "1,2", "1;2", ",", "3" * 400]  # fmt: skip
+NUMBER_LISTS = st.lists(st.sampled_from(AWKWARD), min_size=1, max_size=4).map(",".join)
+GRASP_OPTIONS = ["--cof", "--initial-grip-gf", "--step-s", "--grip-limit-gf", "--weight-limit-gf"]
+
+
+def _assert_clean(result, out: Path) -> None:
+    """Exit 0 with the file written, 1 with one error line and nothing written, or 2 (usage)."""
+    assert result.exit_code in (0, 1, 2), (result.exit_code, result.output)
+    assert result.exception is None or isinstance(result.exception, SystemExit), repr(result.exception)
+    assert "Traceback" not in result.output
+    if result.exit_code == 1:
+        errors = [line for line in result.stderr.splitlines() if line.startswith("error: ")]
+        assert len(errors) == 1 and len(errors[0]) <= 1010, result.stderr
+    assert out.exists() == (result.exit_code == 0), result.output
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(NUMBER_LISTS, NUMBER_LISTS)
+def test_simulate_lift_with_awkward_grids(run, tmp_path, weights, cofs):
+    out = tmp_path / "lift.csv"
+    out.unlink(missing_ok=True)
+    _assert_clean(run("simulate", "--weights", weights, "--cofs", cofs, "--format", "csv", "--out", out), out)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.dictionaries(st.sampled_from(GRASP_OPTIONS), st.sampled_from(AWKWARD), max_size=4), st.sampled_from(
+    ["1", "10", "0", "-3", "10000", "10001", "100000000000", "nan", "2.5", None]))  # fmt: skip
+def test_simulate_grasp_with_awkward_settings(run, tmp_path, options, max_steps):
+    out = tmp_path / "loop.csv"
+    out.unlink(missing_ok=True)
+    args = [item for name, value in options.items() for item in (name, value)]
+    if max_steps is not None:
+        args += ["--max-steps", max_steps]
+    _assert_clean(run("simulate", "--mode", "grasp", *args, "--format", "csv", "--out", out), out)
+
+
+CORPUS_SYSTEMS = sorted(
+    [
+        p
+        for p in (Path(__file__).resolve().parents[1] / "data" / "fis_corpus").iterdir()
+        if p.suffix in (".fis", ".json")
+    ]
+    + list(SYSTEMS.glob("*.json"))
+)
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    st.sampled_from(CORPUS_SYSTEMS),
+    st.sampled_from([("plot", "memberships"), ("plot", "surface"), ("plot", "heatmap"), ("simulate",), ("compare",)]),
+)
+def test_every_corpus_system_through_the_commands(run, tmp_path, system, command):
+    out = tmp_path / ("o.png" if command[0] == "plot" else "o.csv")
+    for old in tmp_path.glob("o*"):
+        old.unlink()
+    result = run(*command, "--fis", system, "--out", out)
+    written = sorted(tmp_path.glob("o*"))
+    assert result.exit_code in (0, 1) and "Traceback" not in result.output, result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit), repr(result.exception)
+    if result.exit_code == 1:
+        assert written == [] and len([x for x in result.stderr.splitlines() if x.startswith("error: ")]) == 1
+    else:
+        assert written, result.output

@@ -87,6 +87,17 @@ def test_the_loop_has_a_stated_bound_on_its_steps():
     assert MAX_GRASP_STEPS == 10_000
 
 
+def test_the_loop_s_series_has_a_stated_bound(paper_system):
+    # 300 CoFs x 10,001 steps could hold 3 million rows; the limit is 2 million.
+    from smds_cli.control.closed_loop import MAX_GRASP_ROWS
+
+    with pytest.raises(
+        InputDataError, match="300 CoFs x 10,001 steps could be 3,000,300 rows, more than the 2,000,000"
+    ):
+        simulate_grasp(paper_system, [0.5] * 300, GraspSettings(max_steps=10_000))
+    assert MAX_GRASP_ROWS == 2_000_000
+
+
 def test_a_grip_too_small_for_its_sm_pct_is_one_error(paper_system):
     # 2 mu Sm / Ft_s x 100 with Ft_s = 2 x 0.3 x 1e-320 gf overflows: an error, not inf and a warning.
     with warnings.catch_warnings():

@@ -2,12 +2,18 @@
 
 Each mutation is what a damaged or hand-edited file looks like: a character changed, a line
 dropped, doubled or moved, a number replaced by an awkward one (inf, nan, 1e400, 2**62, a
-subnormal), a section header doubled, the text cut short; JSON documents also get a value of
-the wrong kind or size put at a random place in the tree.
+subnormal), a section header doubled, the text cut short, a line or a number list blown up to
+tens of thousands of entries, a name of a hundred thousand characters; JSON documents also get
+a value of the wrong kind or size put at a random place in the tree.
 
 Run as a script to count how many mutations end in anything but an ``SmdsError``::
 
-    python -m tests.fuzzy.mutations [--n 30000] [--seed 0] [FILE ...]
+    python -m tests.fuzzy.mutations [--n 30000] [--seed 0] [--evaluate] [--memory-gb 4] [FILE ...]
+
+``--evaluate`` also evaluates every system that loads (one row, a batch across and past its
+ranges, by name from a DataFrame, with firing strengths) and writes and reads it back as
+.fis and JSON; ``--memory-gb`` caps the process's memory, so an unbounded allocation shows as a
+MemoryError instead of swapping.
 """
 
 from __future__ import annotations
@@ -104,7 +110,41 @@ def _truncate(text: str, rng: random.Random) -> str:
     return text[: rng.randrange(len(text) + 1)]
 
 
-TEXT_MUTATIONS = (_character, _line, _number, _number, _section, _truncate)
+# The sizes a blow-up picks from; the test suite's campaign uses the small ones only (SMALL_BLOW_UP).
+BLOW_UP = {"lines": (100, 5000, 30000), "numbers": (50, 20000), "name": (300, 100000)}
+SMALL_BLOW_UP = {"lines": (100, 2000), "numbers": (50, 2000), "name": (201, 300)}
+
+
+def _blow_up(text: str, rng: random.Random) -> str:
+    """A line repeated, a bracketed list grown, or a name made long: sizes a hostile file has
+    (once: a text already past 200 kB is mutated otherwise, so the tool's own memory is bounded)."""
+    if len(text) > 200_000:
+        return _line(text, rng)
+    kind = rng.randrange(3)
+    if kind == 0:
+        lines = text.split("\n")
+        k = rng.randrange(len(lines))
+        copies = min(rng.choice(BLOW_UP["lines"]), max(1, 2_000_000 // (len(lines[k]) + 1)))  # <= 2 MB
+        lines[k : k + 1] = [lines[k]] * copies
+        return "\n".join(lines)
+    if kind == 1:
+        closing = [m.start() for m in re.finditer(r"\]", text)]
+        if not closing:
+            return _line(text, rng)
+        where = rng.choice(closing)
+        return (
+            text[:where]
+            + (" " + rng.choice(AWKWARD_NUMBERS[:12] + ("0", "1"))) * rng.choice(BLOW_UP["numbers"])
+            + text[where:]
+        )
+    quotes = [m.start() for m in re.finditer("['\"]", text)]
+    if not quotes:
+        return _line(text, rng)
+    where = rng.choice(quotes) + 1
+    return text[:where] + "n" * rng.choice(BLOW_UP["name"]) + text[where:]
+
+
+TEXT_MUTATIONS = (_character, _line, _number, _number, _section, _truncate, _blow_up)
 
 
 def mutate_text(text: str, rng: random.Random, rounds: int | None = None) -> str:
@@ -159,6 +199,43 @@ def _alarm(signum, frame):
     raise _Timeout
 
 
+def exercise(system) -> None:
+    """What a user does with a system that loaded: evaluate one row, a batch across and past its
+    ranges, by name from a DataFrame, with firing strengths, and write it back as .fis and JSON
+    (both must read back as the same system)."""
+    import numpy as np
+    import pandas as pd
+
+    from smds_cli.fuzzy import fis_file, json_file
+
+    low = np.array([v.range[0] for v in system.inputs])
+    high = np.array([v.range[1] for v in system.inputs])
+    middle = (low + high) / 2
+    system.evaluate(middle[None, :])
+    batch = np.linspace(low - (high - low), high + (high - low), 7)
+    outputs = system.evaluate(batch)
+    named = pd.DataFrame(batch[:, ::-1], columns=[v.name for v in system.inputs][::-1])
+    if not np.array_equal(system.evaluate(named), outputs, equal_nan=True):
+        raise AssertionError("a DataFrame by name gave other outputs than the array")
+    system.evaluate_detailed(batch[:2])
+    if json_file.loads(json_file.dumps(system), "again") != system:
+        raise AssertionError("JSON did not read back what it wrote")
+    if fis_file.loads(fis_file.dumps(system), "again") != _as_fis_holds_it(system):
+        raise AssertionError(".fis did not read back what it wrote")
+
+
+def _as_fis_holds_it(system):
+    """The system without what a .fis file has no place for: labels, units, the sample count."""
+    import dataclasses
+
+    def plain(variable):
+        terms = tuple(dataclasses.replace(term, label="") for term in variable.terms)
+        return dataclasses.replace(variable, unit="", terms=terms)
+
+    inputs, outputs = tuple(map(plain, system.inputs)), tuple(map(plain, system.outputs))
+    return dataclasses.replace(system, inputs=inputs, outputs=outputs, points=101)
+
+
 def main(argv: list[str] | None = None) -> int:
     from smds_cli.errors import SmdsError
     from smds_cli.fuzzy.fis_file import loads as fis_loads
@@ -170,8 +247,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("files", nargs="*", type=Path)
     parser.add_argument("--n", type=int, default=30000)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--evaluate", action="store_true", help="also evaluate each system that loads")
+    parser.add_argument("--evaluate", action="store_true", help="also evaluate and write back each system that loads")
+    parser.add_argument("--memory-gb", type=float, default=0, help="cap the process's memory (0: no cap)")
     args = parser.parse_args(argv)
+    if args.memory_gb:
+        import resource
+
+        limit = int(args.memory_gb * (1 << 30))
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     paper = load_fis("paper")
     texts = [("fis", p.read_text()) for p in args.files if p.suffix == ".fis"]
     texts += [("json", p.read_text()) for p in args.files if p.suffix == ".json"]
@@ -179,36 +262,37 @@ def main(argv: list[str] | None = None) -> int:
     rng = random.Random(args.seed)
     outcomes: Counter[str] = Counter()
     examples: dict[str, str] = {}
-    signal.signal(signal.SIGALRM, _alarm)
+    signal.signal(signal.SIGPROF, _alarm)  # CPU time, not the wall clock: the machine may be shared
     start = time.perf_counter()
     for _ in range(args.n):
         kind, text = rng.choice(texts)
         mutated = mutate_json_text(text, rng) if kind == "json" else mutate_text(text, rng)
-        signal.alarm(10)
+        signal.setitimer(signal.ITIMER_PROF, 10 + len(mutated) // 100_000)  # 10 s of CPU, 1 s more per 100 kB
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 system = (json_loads if kind == "json" else fis_loads)(mutated, "mutated")
                 if args.evaluate:
-                    middle = [[(v.range[0] + v.range[1]) / 2 for v in system.inputs]]
-                    system.evaluate(middle)
-                    system.evaluate(middle * 2)
+                    exercise(system)
             outcomes["loaded"] += 1
-        except SmdsError:
+        except SmdsError as error:
             outcomes["error"] += 1
+            if "\n" in str(error) or len(str(error)) > 1000:
+                outcomes["error not one short line"] += 1
+                examples.setdefault("error not one short line", str(error)[:3000])
         except _Timeout:
             outcomes["timeout"] += 1
-            examples.setdefault("timeout", mutated)
+            examples.setdefault("timeout", mutated[:5000])
         except Exception as error:  # noqa: BLE001 - counting what escapes is the point
             name = f"traceback {type(error).__name__}"
             outcomes[name] += 1
-            examples.setdefault(name, mutated + "\n---\n" + traceback.format_exc(limit=3))
+            examples.setdefault(name, mutated[:5000] + "\n---\n" + traceback.format_exc(limit=3))
         finally:
-            signal.alarm(0)
+            signal.setitimer(signal.ITIMER_PROF, 0)
     print(f"{args.n} mutations in {time.perf_counter() - start:.1f} s: {dict(outcomes)}")
     for name, text in examples.items():
         print(f"=== first {name}:\n{text[-1500:]}\n")
-    return 0 if all(not k.startswith(("traceback", "timeout")) for k in outcomes) else 1
+    return 0 if all(not k.startswith(("traceback", "timeout", "error not")) for k in outcomes) else 1
 
 
 if __name__ == "__main__":

@@ -24,7 +24,8 @@ from smds_cli.errors import SmdsError
 from smds_cli.fuzzy import fis_file, json_file
 from smds_cli.fuzzy.fis_sections import FisFileWarning
 from smds_cli.fuzzy.system import FuzzySystem, Term, Variable
-from tests.fuzzy.mutations import mutate_json_text, mutate_text
+from tests.fuzzy import mutations
+from tests.fuzzy.mutations import exercise, mutate_json_text, mutate_text
 from tests.fuzzy.reference import evaluate_row
 
 CORPUS = Path(__file__).resolve().parents[1] / "data" / "fis_corpus"
@@ -71,6 +72,9 @@ CASES = {
     "nan_literal.json": Case(error="got NaN (JSON has no NaN or Infinity)"),
     "deep_nesting.json": Case(error="invalid JSON (nested too deeply)"),
     "name_with_quote.json": Case(error='input name "Ft\'s" must not contain quotes or control characters'),
+    # Issue 17: a name is repeated wherever a rule uses it, so a 100,000-character name in a
+    # .fis of 30,000 rules made 3 GB of JSON; names are at most 200 characters.
+    "name_of_300_characters.json": Case(error="input name must be at most 200 characters, but has 300: 'xxxx"),
     "name_with_newline.json": Case(error="term 1 name 'lo\\n[Rules]' must not contain quotes or control characters"),
     "system_key_twice.fis": Case(
         warning="line 8: AndMethod is set again in [System] (first at line 7)", reference=True
@@ -82,6 +86,9 @@ CASES = {
         warning="NumMFs=1 (line 16), but 2 MF lines follow; the rest are ignored", reference=True
     ),
     "nonzero_padding.fis": Case(warning="trimf takes 3 parameters; the rest, [3.0], are ignored", reference=True),
+    # Issue 17: the warning listed all 5,000 ignored values; the error all 2,000 parameters.
+    "nonzero_padding_5000.fis": Case(warning="the rest, [3.0, 3.0, 3.0, 3.0, 3.0, 3.0, 3.0, 3.0, ... (5,000 in all)]"),
+    "term_with_2000_parameters.json": Case(error="trapmf takes 4 parameters, but got 2000: [0.0, 1.0, 2.0, 3.0, 4.0, "),
     "matlab_mf_labels_out_of_order.fis": Case(warning="labels its MF lines [1, 2, 2]", reference=True),
     "matlab_zero_padding.fis": Case(reference=True),
     "matlab_nummfs0_pi_ranges.fis": Case(reference=True),
@@ -157,8 +164,10 @@ def test_corpus_case(name):
         if case.warning:
             messages = [str(w.message) for w in caught if issubclass(w.category, FisFileWarning)]
             assert any(case.warning in m for m in messages), messages
+            assert all(len(m) <= 1000 for m in messages), [len(m) for m in messages]
         if case.error:
             assert problem is not None and "\n" not in problem and case.error in problem, problem
+            assert len(problem) <= 1000, len(problem)
             assert problem.startswith(str(CORPUS / name))
             return
         assert problem is None, problem
@@ -202,25 +211,26 @@ SEEDS = _seed_texts()
 
 
 def load_and_evaluate(kind: str, text: str) -> None:
-    """Load a text and, if it loads, evaluate one row and two: only SmdsError may escape."""
+    """Load a text and, if it loads, use it as a user would (tests.fuzzy.mutations.exercise: one
+    row, a batch past its ranges, by name, with firing strengths, written back as .fis and JSON):
+    only SmdsError may escape, as one short line."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
             system = (json_file.loads if kind == "json" else fis_file.loads)(text, "mutated")
-            middle = [[(v.range[0] + v.range[1]) / 2 for v in system.inputs]]
-            system.evaluate(middle)
-            system.evaluate(middle * 2)
+            exercise(system)
         except SmdsError as error:
-            assert "\n" not in str(error), str(error)
+            assert "\n" not in str(error) and len(str(error)) <= 1000, str(error)
 
 
-@settings(max_examples=1000, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=600, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(st.sampled_from(SEEDS), st.integers(0, 2**32 - 1))
-def test_mutated_files_give_a_system_or_one_error_line(seed_text, seed):
+def test_mutated_files_give_a_system_or_one_error_line(monkeypatch, seed_text, seed):
     kind, text = seed_text
     rng = random.Random(seed)
+    monkeypatch.setattr(mutations, "BLOW_UP", mutations.SMALL_BLOW_UP)  # the script runs the large ones
     mutated = mutate_json_text(text, rng) if kind == "json" else mutate_text(text, rng)
-    with time_budget(BUDGET_S):
+    with time_budget(BUDGET_S + len(mutated) // 100_000):  # a hang guard, 1 s more per 100 kB
         load_and_evaluate(kind, mutated)
 
 
