@@ -62,7 +62,10 @@ def protected_roots() -> dict[Path, str]:
 
 def _real(path: Path) -> Path:
     """``path`` with every symbolic link and ``..`` resolved, also where it does not exist yet."""
-    return Path(os.path.realpath(path))
+    try:
+        return Path(os.path.realpath(path))
+    except OSError as error:  # a name too long, a loop of links
+        raise OutputError(f"{path}: cannot write ({error.strerror or error})") from None
 
 
 def _check_not_protected(target: Path) -> None:
@@ -78,15 +81,18 @@ def _check_target(target: Path, kind: str) -> None:
     """Refuse a target in smds's own files, a symbolic link, or an existing path of the wrong
     kind: ``kind`` is "file" (a regular file or a new name) or "folder"."""
     _check_not_protected(target)
+    # What the name will mean once its folders exist: "new/../link" is "link", though "new" is
+    # not there yet to say so.
+    effective = _real(target.parent) / target.name
     try:
-        mode = target.lstat().st_mode
+        mode = effective.lstat().st_mode
     except (FileNotFoundError, NotADirectoryError):  # a new name (a folder in its path is checked on writing)
         return
     except OSError as error:
         raise OutputError(f"{target}: cannot write ({error.strerror or error})") from None
     if stat.S_ISLNK(mode):
         raise OutputError(
-            f"{target}: is a symbolic link (to {_real(target)}); smds writes only to a regular file, a folder "
+            f"{target}: is a symbolic link (to {_real(effective)}); smds writes only to a regular file, a folder "
             "or a new name, never over a link: give the path itself"
         )
     if kind == "file" and stat.S_ISDIR(mode):
@@ -100,7 +106,7 @@ def _check_target(target: Path, kind: str) -> None:
 
 def _alive(pid: int) -> bool:
     """Whether process ``pid`` is running (ours, or one we may not signal, counts)."""
-    if pid == os.getpid():
+    if pid == os.getpid() or os.name == "nt":  # Windows' os.kill would end the process, not probe it
         return True
     try:
         os.kill(pid, 0)
@@ -159,12 +165,22 @@ def _check_not_inside_inputs(folder: Path, protected: Iterable[Path]) -> None:
 
 
 def _prepare_folder(folder: Path) -> None:
-    if folder.exists() and not folder.is_dir():
-        raise OutputError(f"{folder}: expected a folder for the output, but it is a file")
     try:
+        if folder.exists() and not folder.is_dir():
+            raise OutputError(f"{folder}: expected a folder for the output, but it is a file")
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise OutputError(f"{folder}: cannot create the output folder ({error.strerror or error})") from None
+
+
+@contextlib.contextmanager
+def _naming(target: Path) -> Iterator[None]:
+    """An OSError while a target is checked (a name too long, a folder without permission) is
+    one OutputError naming the target."""
+    try:
+        yield
+    except OSError as error:
+        raise OutputError(f"{target}: cannot write ({error.strerror or error})") from None
 
 
 @contextlib.contextmanager
@@ -189,11 +205,12 @@ def atomic_path(path: str | os.PathLike, protected: Iterable[Path] = ()) -> Iter
     """Yield a hidden temporary path beside ``path``; rename it onto ``path`` (mode from the
     umask) only when the block succeeds. Errors name ``path``, never the temporary."""
     target = Path(path)
-    _check_not_protected(target)
-    _check_not_input(target, protected)
-    _check_target(target, "file")
-    _prepare_folder(target.parent)
-    _remove_stale(target.parent, target.name)
+    with _naming(target):
+        _check_not_protected(target)
+        _check_not_input(target, protected)
+        _check_target(target, "file")
+        _prepare_folder(target.parent)
+        _remove_stale(target.parent, target.name)
     try:
         handle, temporary = tempfile.mkstemp(prefix=_prefix(target.name), suffix=TEMPORARY_SUFFIX, dir=target.parent)
     except OSError as error:
@@ -259,8 +276,9 @@ def output_folder(path: str | os.PathLike, protected: Iterable[Path] = ()) -> It
     folder: both are checked on entry, before the command's work. An error raised in the block
     that names the staging folder names ``path`` instead."""
     target = check_output_folder(path, protected)
-    _prepare_folder(target.parent)
-    _remove_stale(target.parent, target.name)
+    with _naming(target):
+        _prepare_folder(target.parent)
+        _remove_stale(target.parent, target.name)
     try:
         staging = Path(tempfile.mkdtemp(prefix=_prefix(target.name), suffix=TEMPORARY_SUFFIX, dir=target.parent))
     except OSError as error:
@@ -284,9 +302,10 @@ def write_together(writers: list[tuple[Path, Callable[[Path], None]]], protected
     renames), so a failure or Ctrl-C leaves all the old files or all the new."""
     targets = [Path(path) for path, _ in writers]
     for target in targets:  # every target checked before anything is written
-        _check_not_protected(target)
-        _check_not_input(target, protected)
-        _check_target(target, "file")
+        with _naming(target):
+            _check_not_protected(target)
+            _check_not_input(target, protected)
+            _check_target(target, "file")
     with contextlib.ExitStack() as held:
         with contextlib.ExitStack() as files:
             temporaries = [files.enter_context(atomic_path(target, protected)) for target in targets]
@@ -316,15 +335,17 @@ def check_output_file(
     target = Path(path)
     name = f"{option} {target}" if option else str(target)
     try:
-        _check_not_protected(target)
-        _check_not_input(target, protected)
-        _check_target(target, "file")
+        with _naming(target):
+            _check_not_protected(target)
+            _check_not_input(target, protected)
+            _check_target(target, "file")
+            folder = target.parent
+            while not folder.exists() and folder != folder.parent:
+                folder = folder.parent
+            is_folder = folder.is_dir()
     except OutputError as problem:
         raise error(f"{option} {problem}" if option else str(problem)) from None
-    folder = target.parent
-    while not folder.exists() and folder != folder.parent:
-        folder = folder.parent
-    if not folder.is_dir():
+    if not is_folder:
         raise error(f"{name}: {folder} is not a folder")
     return target
 
@@ -352,8 +373,9 @@ def check_output_folder(path: str | os.PathLike, protected: Iterable[Path] = ())
     only after long work: not a file, link or FIFO, not in smds's own files, not an input, not
     inside an input folder."""
     target = Path(path)
-    _check_not_protected(target)
-    _check_not_input(target, protected)
-    _check_not_inside_inputs(target, protected)
-    _check_target(target, "folder")
+    with _naming(target):
+        _check_not_protected(target)
+        _check_not_input(target, protected)
+        _check_not_inside_inputs(target, protected)
+        _check_target(target, "folder")
     return target

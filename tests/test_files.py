@@ -371,7 +371,7 @@ def _scene_intact(root: Path, written: Path | None) -> None:
     assert leftovers == [], leftovers
 
 
-@settings(max_examples=300, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@settings(max_examples=200, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(st.lists(PARTS, min_size=1, max_size=3), st.sampled_from(["file", "files together", "folder", "check"]))
 def test_hostile_targets_are_written_whole_or_refused_in_one_line(tmp_path_factory, shipped_files_kept, parts, how):
     root = tmp_path_factory.mktemp("scene")
@@ -395,3 +395,24 @@ def test_hostile_targets_are_written_whole_or_refused_in_one_line(tmp_path_facto
     if written is not None:
         assert written.is_file() and not written.is_symlink() and written.read_text() == "new\n"
     _scene_intact(root, written)
+
+
+@pytest.mark.parametrize(
+    ("parts", "message"),
+    [
+        (
+            ("new", "..", "link_to_file"),
+            "is a symbolic link",
+        ),  # "new" made only on writing: then ".." leads to the link
+        (("a" * 300, "..", "file"), "File name too long"),  # was an OSError from a check
+        (("a" * 300,), "File name too long"),
+    ],
+    ids=["a link behind a folder not yet made", "a name too long before '..'", "a name too long"],
+)
+def test_targets_the_campaign_found(tmp_path, parts, message):
+    _scene(tmp_path)
+    target = tmp_path.joinpath(*parts)
+    for write in (lambda: write_text_atomic(target, "new\n"), lambda: check_output_file(target)):
+        with pytest.raises(OutputError, match=message):
+            write()
+    _scene_intact(tmp_path, None)

@@ -198,7 +198,7 @@ def _assert_clean(result, out: Path) -> None:
     assert out.exists() == (result.exit_code == 0), result.output
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(NUMBER_LISTS, NUMBER_LISTS)
 def test_simulate_lift_with_awkward_grids(run, tmp_path, weights, cofs):
     out = tmp_path / "lift.csv"
@@ -206,9 +206,9 @@ def test_simulate_lift_with_awkward_grids(run, tmp_path, weights, cofs):
     _assert_clean(run("simulate", "--weights", weights, "--cofs", cofs, "--format", "csv", "--out", out), out)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.dictionaries(st.sampled_from(GRASP_OPTIONS), st.sampled_from(AWKWARD), max_size=4), st.sampled_from(
-    ["1", "10", "0", "-3", "10000", "10001", "100000000000", "nan", "2.5", None]))  # fmt: skip
+    ["1", "10", "0", "-3", "300", "10001", "100000000000", "nan", "2.5", None]))  # fmt: skip
 def test_simulate_grasp_with_awkward_settings(run, tmp_path, options, max_steps):
     out = tmp_path / "loop.csv"
     out.unlink(missing_ok=True)

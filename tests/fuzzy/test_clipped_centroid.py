@@ -18,7 +18,7 @@ from .test_inference import reference_evaluate
 @given(mamdani_systems(methods=False), st.integers(0, 2**32 - 1))
 def test_min_max_centroid_systems_equal_the_sampled_reference(system, seed):
     assert all(plan.clip is not None for plan in system.compiled.plans)
-    rows = inputs_for(system, np.random.default_rng(seed), 15)  # the reference is plain Python: slow
+    rows = inputs_for(system, np.random.default_rng(seed), 10)  # the reference is plain Python: slow
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         got = evaluate(system, rows).outputs

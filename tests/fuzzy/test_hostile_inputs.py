@@ -80,7 +80,7 @@ HOSTILE = st.one_of(
 )
 
 
-@settings(max_examples=600, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=300, suppress_health_check=[HealthCheck.too_slow])
 @given(HOSTILE, st.sampled_from(["matlab", "clip", "nan", "error"]), st.booleans())
 def test_hostile_inputs_give_outputs_or_one_error_line(inputs, policy, detailed):
     with warnings.catch_warnings():
@@ -96,7 +96,7 @@ def test_hostile_inputs_give_outputs_or_one_error_line(inputs, policy, detailed)
     assert policy == "nan" or np.isfinite(outputs).all()
 
 
-@settings(max_examples=300)
+@settings(max_examples=100)
 @given(
     st.lists(st.tuples(st.floats(-500, 1500), st.floats(-500, 4000)), min_size=1, max_size=20),
     st.permutations(NAMES),

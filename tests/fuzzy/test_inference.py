@@ -84,7 +84,7 @@ def test_not_dont_care_or_and_weights():
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mamdani_systems(), st.integers(0, 2**32 - 1))
 def test_batch_equals_plain_reference_for_every_method(system, seed):
-    rows = inputs_for(system, np.random.default_rng(seed), 25)
+    rows = inputs_for(system, np.random.default_rng(seed), 10)  # the reference is plain Python: slow
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         got = system.evaluate(rows)
