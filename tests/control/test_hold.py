@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 from smds_cli.control.brute_force import judge_hold
 from tests.control.hold_cases import episodes, hold, plan, row, scenario
@@ -131,3 +132,76 @@ def test_feedback_without_latency_or_rate_limit_never_loses_a_feasible_object():
     fast = hold(task, chosen, plan(start, gain_per_s=300.0, rate_gfs=1e9, count=n))
     assert (fast.slide_mm > 0).mean() > 0.9  # nearly every episode slides at least once
     assert not fast.dropped.any() and fast.slide_mm.max() < 1.0
+
+
+def _servo_slide_mm(kinetic_ratio: float, latency_s: float) -> tuple[float, float]:
+    """The slide of the friction loss below (mu_s 0.5 -> 0.4 at 0.1 s, W 500 gf, grip 600 gf) under
+    pr2_gripper_sensor's servo (x 1.002 per ms, gamma = ln 1.002 / 1 ms), worked in closed form.
+
+    From the loss, a0 = g (500 - 2 mu_k 600) / 500; the sensor first reads v > 2 mm/s at the end
+    of the ms in which v passes 2 (6 ms at a0 = 0.04 g, 1 ms at 0.232 g), and the servo sees that
+    reading a latency later, at tau = 0, with v_s = a0 t_s, x_s = a0 t_s^2 / 2. Then
+    Fn = 600 e^(gamma tau), a = A - B e^(gamma tau) (A = g, B = g 2 mu_k 600 / 500),
+    v = v_s + A tau - B / gamma (e^(gamma tau) - 1), x = x_s + v_s tau + A tau^2 / 2
+    - B / gamma ((e^(gamma tau) - 1) / gamma - tau); the slide ends where v = 0 again (a root).
+    Returns (the whole slide in mm, the time from the loss to 10 mm of slide in s, NaN if never)."""
+    gamma = math.log(1.002) / 0.001
+    mu_k = 0.4 * kinetic_ratio
+    a0 = G_MM * (500 - 2 * mu_k * 600) / 500
+    seen_s = math.ceil(2.0 / a0 * 1000) / 1000 + latency_s
+    v_s, x_s = a0 * seen_s, a0 * seen_s**2 / 2
+    big_a, big_b = G_MM, G_MM * 2 * mu_k * 600 / 500
+
+    def speed(tau):
+        return v_s + big_a * tau - big_b / gamma * (math.exp(gamma * tau) - 1)
+
+    def slide(tau):
+        return x_s + v_s * tau + big_a * tau**2 / 2 - big_b / gamma * ((math.exp(gamma * tau) - 1) / gamma - tau)
+
+    stop = brentq(speed, math.log(big_a / big_b) / gamma, 5.0)
+    if slide(stop) < 10:
+        return slide(stop), math.nan
+    ten = math.sqrt(2 * 10 / a0) if x_s >= 10 else seen_s + brentq(lambda tau: slide(tau) - 10, 0.0, stop)
+    return slide(stop), ten
+
+
+@pytest.mark.parametrize("latency_s", [0.06, 0.1])
+def test_the_default_servo_saves_a_slow_slide_that_open_loop_drops(latency_s):
+    # mu_k = mu_s (kinetic_ratio 1): after the loss a0 = 0.04 g, and open-loop the slide passes
+    # 10 mm sqrt(2 x 10 / a0) = 226 ms after it. pr2's servo, seen 66-106 ms after the loss, raises
+    # the grip the 4.2 % it needs in 20 ms and stops the slide at 2.5 mm (60 ms) or 5.1 mm (100 ms),
+    # _servo_slide_mm's closed form. The grip changes once a ms (1 ms control step, no rate limit).
+    expected, _ = _servo_slide_mm(1.0, latency_s)
+    assert expected < 10
+    chosen = episodes(kinetic_ratio=1.0, friction_loss_fraction=0.2, friction_loss_time_s=0.1, slip_latency_s=latency_s)
+    task = scenario(hold_s=0.5, hold_step_s=0.001)
+    open_loop, brute_open = both(task, chosen, plan(600.0))
+    assert open_loop.dropped[0] and brute_open["dropped"]
+    assert open_loop.drop_s[0] == pytest.approx(0.1 + math.sqrt(2 * 10 / (0.04 * G_MM)), abs=0.0015)
+    fast, brute = both(task, chosen, plan(600.0, gain_per_s=math.log(1.002) / 0.001, rate_gfs=1e9))
+    assert not fast.dropped[0] and not brute["dropped"]
+    # within 4 %: the closed form grows the grip continuously, the servo by x 1.002 at each ms's start
+    assert fast.slide_mm[0] == pytest.approx(expected, rel=0.04)
+    assert brute["slide_mm"] == pytest.approx(expected, rel=0.04)
+    # The scenario's own servo (every 10 ms, 3000 gf/s): the grip lags the per-ms one by at most
+    # 10 ms at under 50 mm/s, 0.5 mm more; still saved.
+    default = scenario(hold_s=0.5)
+    fast, brute = both(default, chosen, plan(600.0, gain_per_s=math.log(1.002) / 0.001))
+    assert not fast.dropped[0] and not brute["dropped"] and fast.slide_mm[0] < expected + 0.6
+
+
+@pytest.mark.parametrize("latency_s", [0.06, 0.1])
+def test_the_default_servo_cannot_save_a_slide_under_kinetic_friction(latency_s):
+    # The same loss with mu_k = 0.8 mu_s: a0 = 0.232 g, and the grip must rise 30 % before the slide
+    # even stops accelerating (132 ms of the servo); the closed form slides 69 mm (60 ms) or 104 mm
+    # (100 ms) in all and passes 10 mm 94 ms after the loss (at 100 ms, before it is even seen).
+    whole, ten_s = _servo_slide_mm(0.8, latency_s)
+    assert whole > 10
+    chosen = episodes(friction_loss_fraction=0.2, friction_loss_time_s=0.1, slip_latency_s=latency_s)
+    servo = plan(600.0, gain_per_s=math.log(1.002) / 0.001, rate_gfs=1e9)
+    task = scenario(hold_s=0.5, hold_step_s=0.001)
+    fast, brute = both(task, chosen, servo)
+    assert fast.dropped[0] and brute["dropped"]
+    assert fast.drop_s[0] == pytest.approx(0.1 + ten_s, abs=0.002)
+    fast, brute = both(scenario(hold_s=0.5, hold_step_s=0.001, drop_slide_mm=1e4), chosen, servo)
+    assert fast.slide_mm[0] == pytest.approx(whole, rel=0.04) and brute["slide_mm"] == pytest.approx(whole, rel=0.04)
