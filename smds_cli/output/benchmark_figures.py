@@ -1,7 +1,8 @@
 """The benchmark's figures (``smds plot benchmark``): the trade-off between dropping and gripping
-hard, and the drop rate against the friction loss's size, the carry's peak acceleration and the
-CoF band, each rate with its 95 % interval. Every controller keeps one colour in every panel and
-every line drawn has its legend entry. Each function draws on the Axes it is given (a new
+hard (and crushing), and the drop rate against the friction loss's size, the carry's peak
+acceleration and the CoF band, each rate with its 95 % interval, each panel's rates scaled to
+its data. Every controller keeps one colour in every panel and every line drawn has its legend
+entry. Each function draws on the Axes it is given (a new
 figure's when None) and returns them; nothing is shown or saved."""
 
 from __future__ import annotations
@@ -65,18 +66,32 @@ def plot_tradeoff(summary: pd.DataFrame, styles: dict[str, tuple[tuple, str]] | 
         for row in fixed.itertuples():
             ax.annotate(f"{row.k:g}", (row.mean_excess_pct, 100 * row.drop_rate), xytext=(3, 3),
                         textcoords="offset points", fontsize=6, color=CURVE_COLOUR)  # fmt: skip
+    crushes = False
     for row in summary.itertuples():
         if row.controller in styles:
             colour, marker = styles[row.controller]
             errors = _errors(summary[summary["controller"] == row.controller], "drop")
             ax.errorbar([row.mean_excess_pct], [100 * row.drop_rate], yerr=errors, fmt=marker, color=colour,
                         markersize=6, capsize=3, label=str(row.controller))  # fmt: skip
+            if not FIXED.match(str(row.controller)):  # its crush rate as an open mark of its colour
+                ax.plot([row.mean_excess_pct], [100 * row.crush_rate], marker, color=colour, markerfacecolor="none",
+                        markersize=6, label="_crushed")  # fmt: skip
+                crushes = True
+    if crushes:  # one entry for the open marks
+        ax.plot([], [], "o", color="grey", markerfacecolor="none", label="open marks: crushed")
     ax.set_xlabel("Mean held grip over the oracle's (%)")
-    ax.set_ylabel("Feasible episodes dropped (%)")
+    ax.set_ylabel("Feasible episodes dropped, or crushed (%)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=6, loc="upper right", ncols=2)
     ax.set_title("Dropping against gripping hard")
     return ax
+
+
+def _rate_limits(rows: pd.DataFrame) -> tuple[float, float]:
+    """The y range of a rate panel in %: from 0 to a little above the highest interval end."""
+    top = 100 * float(np.nanmax(rows["drop_rate_ci_high"], initial=0.0))
+    top = min(103.0, max(5.0, 1.08 * top + 1.0))
+    return -0.03 * top, top
 
 
 def plot_group_rates(groups: pd.DataFrame, grouping: str, controllers: Sequence[str],
@@ -102,7 +117,7 @@ def plot_group_rates(groups: pd.DataFrame, grouping: str, controllers: Sequence[
         ax.minorticks_off()
     ax.set_xlabel(words)
     ax.set_ylabel("Feasible episodes dropped (%)")
-    ax.set_ylim(-3, 103)
+    ax.set_ylim(*_rate_limits(rows[rows["controller"].isin(list(controllers))]))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=6, ncols=2)
     ax.set_title(f"Drop rate against the {TITLES[grouping]}")

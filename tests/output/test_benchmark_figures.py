@@ -4,6 +4,7 @@ same colour in every panel, and a legend entry for every line drawn."""
 
 import numpy as np
 import pandas as pd
+import pytest
 from matplotlib.colors import to_hex
 
 from smds_cli.output.benchmark_figures import fixed_margins, plot_benchmark, plot_group_rates, plot_tradeoff
@@ -52,8 +53,14 @@ def test_tradeoff_curve_and_points():
     np.testing.assert_allclose(np.asarray(curve.get_xdata(), float), [-3.8, 4.9, 21.5])
     np.testing.assert_allclose(np.asarray(curve.get_ydata(), float), [70, 25, 1])  # percent
     np.testing.assert_allclose(np.asarray(crush.get_ydata(), float), [0, 1, 5])
-    # Every controller a mark with its interval, the curve's too; every line in the legend.
-    assert sorted(_legend(ax)) == sorted(["fixed:K, dropped", "fixed:K, crushed", *_summary()["controller"]])
+    # Every controller a mark with its interval, the curve's too; every line in the legend; the
+    # controllers off the curve (paper, oracle) their crush rate as an open mark (one entry for those).
+    assert sorted(_legend(ax)) == sorted(
+        ["fixed:K, dropped", "fixed:K, crushed", "open marks: crushed", *_summary()["controller"]]
+    )
+    open_marks = [line for line in ax.lines if line.get_label() == "_crushed"]
+    assert [float(line.get_ydata()[0]) for line in open_marks] == [0.0, 0.0]
+    assert [line.get_markerfacecolor() for line in open_marks] == ["none", "none"]
     bars = [c for c in ax.containers]
     assert len(bars) == 6  # the curve's and the five marks' error bars
     paper_bar = bars[1].lines[2][0].get_segments()[0]
@@ -67,6 +74,23 @@ def test_group_panels_one_line_per_controller():
     np.testing.assert_allclose(np.asarray(ax.containers[0].lines[0].get_ydata(), float), [80, 70, 55])
     assert ax.get_xscale() == "log"
     rendered(ax)
+
+
+def test_rate_panels_are_scaled_to_their_data():
+    # Drop rates of at most 10 % (interval to 12 %): the panel ends at 1.08 x 12 + 1 = 14 %, not
+    # at 100 %, so that the lines are not pressed against its floor.
+    groups = _groups()
+    groups["drop_rate"] /= 10
+    groups["drop_rate_ci_low"] /= 10
+    groups["drop_rate_ci_high"] = groups["drop_rate"] + 0.04
+    ax = plot_group_rates(groups, "friction_loss", ["paper", "oracle"])
+    assert ax.get_ylim() == pytest.approx((-0.03 * 13.96, 13.96))
+    ax = plot_group_rates(_groups(), "friction_loss", ["paper", "oracle"])
+    assert ax.get_ylim() == pytest.approx((-0.03 * 92.8, 92.8))  # up to 85 %: 1.08 x 85 + 1
+    groups = _groups()
+    groups["drop_rate_ci_high"] = 0.99
+    ax = plot_group_rates(groups, "friction_loss", ["paper", "oracle"])
+    assert ax.get_ylim() == pytest.approx((-3.09, 103.0))  # 1.08 x 99 + 1 passes 100: held at 103 %
 
 
 def test_one_colour_per_controller_in_every_panel():
