@@ -92,20 +92,26 @@ LABELS: dict[str, str] = {
     "params": "Parameters",
     "rule": "Rule",
     "text": "Text",
-    # the benchmark
+}
+
+# the benchmark's columns (smds_cli.control.tallies, scenarios.scenario_parameters)
+BENCHMARK_LABELS: dict[str, str] = {
     "controller": "Controller",
     "episodes": "Episodes",
+    "feasible": "Feasible",
     "success_rate": "Success rate",
     "drop_rate": "Drop rate",
     "crush_rate": "Crush rate",
-    "infeasible": "Infeasible",
-    "mean_excess_pct": "Mean excess grip (%)",
-    "p95_excess_pct": "95th percentile excess grip (%)",
+    "mean_margin_pct": "Mean held grip over the slip grip (%)",
+    "mean_excess_pct": "Mean excess over the oracle (%)",
+    "mean_peak_grip_gf": "Mean peak grip (gf)",
+    "mean_grip_impulse_gfs": "Mean grip impulse (gf s)",
     "mean_liftoff_s": "Mean lift-off (s)",
     "mean_steps": "Mean steps",
     "cof_band": "CoF band",
     "parameter": "Parameter",
 }
+LABELS |= BENCHMARK_LABELS
 
 
 def label(name: object) -> str:

@@ -184,3 +184,14 @@ def test_a_plan_adds_its_reference_and_names_its_inputs(tmp_path):
     assert plan.inputs == (path,) and plan.scenario.bump_probability == 1
     result = plan.run(keep_episodes=False)
     assert result.episodes is None and result.paired["reference"].tolist() == ["paper"] * 3
+
+
+def test_every_benchmark_label_names_a_column_it_writes(everyday_run):
+    # Stale labels (infeasible, p95_excess_pct) outlived their columns once; the benchmark's words
+    # in output/labels.py must each name a column of one of its tables.
+    from smds_cli.control.scenarios import scenario_parameters
+    from smds_cli.output.labels import BENCHMARK_LABELS
+
+    tables = (everyday_run.summary, everyday_run.groups, everyday_run.bands, scenario_parameters(load_scenario()))
+    columns = {column for table in tables for column in table.columns}
+    assert set(BENCHMARK_LABELS) <= columns, set(BENCHMARK_LABELS) - columns
