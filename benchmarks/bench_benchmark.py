@@ -19,7 +19,7 @@ import numpy as np
 
 from smds_cli.control.benchmark import default_jobs, run_benchmark
 from smds_cli.control.brute_force import HOLD_COLUMNS, judge_hold
-from smds_cli.control.controllers import parse_controllers
+from smds_cli.control.controllers import parse_controllers, reading_margin
 from smds_cli.control.episodes import draw_episodes
 from smds_cli.control.scenarios import load_scenario
 from smds_cli.control.simulation import simulate
@@ -44,7 +44,11 @@ def brute_force(batch, sample: int) -> tuple[float, int, bool]:
     controller, how many rows, and whether every verdict equals the batch's."""
     rows = batch[(batch["episode"] < sample) & batch["lifted"]]
     start = time.perf_counter()
-    verdicts = [judge_hold({c: row[c] for c in HOLD_COLUMNS})["dropped"] for _, row in rows.iterrows()]
+    margins = {label: reading_margin(label) for label in rows["controller"].unique()}
+    verdicts = [
+        judge_hold({c: row[c] for c in HOLD_COLUMNS}, margin=margins[row["controller"]])["dropped"]
+        for _, row in rows.iterrows()
+    ]
     return time.perf_counter() - start, len(rows), bool(np.array_equal(verdicts, rows["dropped"].to_numpy()))
 
 

@@ -15,10 +15,10 @@ import numpy as np
 
 from smds_cli.control.benchmark import run_benchmark
 from smds_cli.control.brute_force import HOLD_COLUMNS, judge_hold
-from smds_cli.control.controllers import DEFAULT_CONTROLLERS, parse_controllers
+from smds_cli.control.controllers import DEFAULT_CONTROLLERS, parse_controllers, reading_margin
 from smds_cli.control.scenarios import load_scenario
 
-CONTROLLERS = DEFAULT_CONTROLLERS + ",fixed:0.2+reactive,reactive:gain_per_s=20"
+CONTROLLERS = DEFAULT_CONTROLLERS + ",fixed:0.2+reactive,reactive:gain_per_s=20,hybrid:fixed:0.2"
 
 
 def main() -> None:
@@ -31,7 +31,8 @@ def main() -> None:
         parse_controllers(CONTROLLERS), load_scenario(args.scenario), args.episodes, seed=args.seed
     ).episodes
     rows = rows[rows["lifted"]]
-    records = [{c: row[c] for c in HOLD_COLUMNS} for _, row in rows.iterrows()]
+    margins = {label: reading_margin(label) for label in CONTROLLERS.split(",")}
+    records = [({c: row[c] for c in HOLD_COLUMNS}, margins[row["controller"]]) for _, row in rows.iterrows()]
     fast = rows["dropped"].to_numpy()
     slides = rows["slide_mm"].to_numpy()
     size = f"{args.episodes} episodes x {len(CONTROLLERS.split(','))} controllers, seed {args.seed}"
@@ -42,7 +43,7 @@ def main() -> None:
     results = {}
     for substeps in (10, 1, 2, 5):
         start = time.perf_counter()
-        verdicts = [judge_hold(r, substeps) for r in records]
+        verdicts = [judge_hold(r, substeps, m) for r, m in records]
         results[substeps] = (np.array([v["dropped"] for v in verdicts]), np.array([v["slide_mm"] for v in verdicts]),
                              time.perf_counter() - start)  # fmt: skip
     for substeps in (1, 2, 5, 10):

@@ -40,7 +40,7 @@ from smds_cli.control.scenarios import (
     override,
     scenario_record,
 )
-from smds_cli.control.simulation import simulate_all
+from smds_cli.control.simulation import follows_load, simulate_all
 from smds_cli.control.tallies import cause_table, group_table, merge, paired_table, summary_table, tally
 from smds_cli.errors import InputDataError
 from smds_cli.workers import default_workers, map_in_order
@@ -79,10 +79,12 @@ class BenchmarkResult:
         return rows[["controller", "cof_band", *[c for c in rows.columns if c not in ("controller", "cof_band")]]]
 
 
-def _servo(controller: Controller) -> tuple[float | None, bool]:
+def _servo(controller: Controller) -> tuple[float | None, bool, bool]:
+    """The servo's gain (None: none), whether the lift's slip is still sensed, whether it follows
+    the load: the episode table's hand columns."""
     if isinstance(controller, Oracle) or controller.servo is None:
-        return None, False
-    return controller.servo.gain_per_s, isinstance(controller, Reactive)
+        return None, False, False
+    return controller.servo.gain_per_s, isinstance(controller, Reactive), follows_load(controller)
 
 
 def _run_unit(unit: tuple[Sequence[Controller], Scenario, int, int, int, str | None, bool]):

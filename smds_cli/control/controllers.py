@@ -4,10 +4,11 @@ A margin policy says how much grip to add at a slip point (Ft_s, Fn_s), the pape
 (Figure 11): ``paper`` and any .fis/.json SMDS, ``fixed:K`` (K x the slip grip Fn_s) and
 ``human`` (the human optimum of Tables 3-4). It sets the grip through the lift and at lift-off
 (the lifting derivation, Figure 14) and holds it open-loop, unless given the slip servo of
-Romano et al. 2011 on top (``+reactive``, or ``hybrid:SYSTEM`` for an SMDS: what a person does,
-a margin from weight and friction plus a triggered correction). ``reactive`` is that servo alone,
-through the lift and the hold; ``oracle`` knows the object and its disturbances and holds the
-least grip that never lets it slide.
+Romano et al. 2011 on top (``+reactive``). ``hybrid:POLICY`` is what a person does: the policy's
+margin as feed-forward that follows the load read in the hold (Flanagan & Wing 1993), plus the
+slip servo as a triggered correction (Johansson & Westling 1984). ``reactive`` is that servo
+alone, through the lift and the hold; ``oracle`` knows the object and its disturbances and holds
+the least grip that never lets it slide.
 """
 
 from __future__ import annotations
@@ -33,7 +34,8 @@ SERVO_SUFFIX = "+reactive"
 CONTROLLER_FORMS = (
     "paper (the paper's SMDS), a .fis or .json file, fixed:K (K x the slip grip, e.g. fixed:0.2), "
     "human or human:FILE (a human optimum table), any of these with +reactive (the slip servo on top), "
-    "hybrid:SYSTEM (an SMDS with the slip servo), reactive or reactive:gain_per_s=G, oracle"
+    "hybrid:POLICY (any of these following the load in the hold, with the slip servo), "
+    "reactive or reactive:gain_per_s=G, oracle"
 )
 ROMANO_GAIN_PER_S = math.log(1.002) / 0.001  # pr2_gripper_sensor: x 1.002 per 1 ms tick while slip is sensed
 MAX_GAIN_PER_S = 1000.0
@@ -130,12 +132,15 @@ class SlipServo:
 
 @dataclass(frozen=True)
 class MarginController:
-    """A margin policy through the lift and at lift-off, open-loop in the hold or with ``servo``
-    (the policy's label is its own name: ``paper`` in ``hybrid:paper``)."""
+    """A margin policy through the lift and at lift-off; in the hold open-loop, or with ``servo``,
+    and when ``follows_load`` with a command that follows the load read every control step (the
+    slip grip estimated from it with the lift-off's friction, plus the policy's margin there; the
+    policy's label is its own name: ``paper`` in ``hybrid:paper``)."""
 
     label: str
     policy: MarginPolicy
     servo: SlipServo | None = None
+    follows_load: bool = False
 
 
 @dataclass(frozen=True)
@@ -241,11 +246,12 @@ def parse_controller(spec: str, output: str | None = None) -> Controller:
     if servo:
         raise InputDataError(f"controller {spec!r}: {SERVO_SUFFIX} goes after paper, a system file, fixed:K or human")
     if kind == "hybrid":
-        if not argument:
-            raise InputDataError(f"controller {spec!r}: expected hybrid:SYSTEM (paper, or a .fis or .json file)")
-        if argument not in PRESETS and Path(argument).suffix.lower() not in (".fis", ".json"):
-            raise InputDataError(f"controller {spec!r}: expected hybrid:SYSTEM (paper, or a .fis or .json file)")
-        return MarginController(spec, _fuzzy(spec, argument, output), SlipServo())
+        inner = _policy(spec, argument, output) if argument else None
+        if inner is None:
+            raise InputDataError(
+                f"controller {spec!r}: expected hybrid:POLICY (paper, a .fis or .json file, fixed:K or human[:FILE])"
+            )
+        return MarginController(spec, inner, SlipServo(), follows_load=True)
     if kind == "reactive":
         return _reactive(spec, argument)
     if base == "oracle":
@@ -264,3 +270,17 @@ def parse_controllers(text: str = DEFAULT_CONTROLLERS, output: str | None = None
     if repeated:
         raise InputDataError(f"--controllers: {repeated[0]!r} is given twice")
     return [parse_controller(s, output) for s in specs]
+
+
+def reading_margin(spec: str, output: str | None = None):
+    """The margin of the load follower ``spec`` (hybrid:POLICY) at one reading, margin(ft_gf,
+    fn_gf) -> gf, as brute_force.judge_hold takes it; None for any other controller."""
+    controller = parse_controller(spec, output)
+    if not (isinstance(controller, MarginController) and controller.follows_load):
+        return None
+    policy = controller.policy
+
+    def margin(ft_gf: float, fn_gf: float) -> float:
+        return float(policy.margin_gf(np.array([ft_gf], float), np.array([fn_gf], float))[0])
+
+    return margin

@@ -22,26 +22,29 @@ OBJECT_COLUMNS = ["weight_gf", "cof", "kinetic_ratio", "crush_gf", "fragile"]
 TASK_COLUMNS = ["move_distance_m", "move_duration_s", "peak_acceleration_g", "bump_gf", "bump_time_s"]
 TASK_COLUMNS += ["bump_duration_s", "friction_loss_fraction", "friction_loss_time_s"]
 HAND_COLUMNS = ["slip_latency_s", "hold_end_s", "hold_step_s", "grip_rate_gfs", "slip_speed_mm_s"]
-HAND_COLUMNS += ["drop_slide_mm", "grip_limit_gf", "servo_gain_per_s", "sensed_before"]
+HAND_COLUMNS += ["drop_slide_mm", "grip_limit_gf", "noise_relative", "noise_gf", "servo_gain_per_s", "sensed_before"]
+HAND_COLUMNS += ["follows_load", "seed"]
 DERIVED_COLUMNS = ["slip_grip_gf", "required_grip_gf", "feasible"]
-OUTCOME_COLUMNS = ["lifted", "liftoff_s", "steps", "liftoff_grip_gf", "command_gf", "held_grip_gf", "peak_grip_gf"]
+OUTCOME_COLUMNS = ["lifted", "liftoff_s", "steps", "liftoff_grip_gf", "command_gf", "cof_estimate", "held_grip_gf"]
+OUTCOME_COLUMNS += ["peak_grip_gf"]
 OUTCOME_COLUMNS += ["grip_impulse_gfs", "margin_pct", "excess_pct", "slide_mm", "slip_s", "dropped", "crushed"]
 OUTCOME_COLUMNS += ["cause", "failure_s"]
 EPISODE_COLUMNS = ["controller", "episode", *OBJECT_COLUMNS, *TASK_COLUMNS, *HAND_COLUMNS, *DERIVED_COLUMNS]
 EPISODE_COLUMNS += OUTCOME_COLUMNS
-FLAG_COLUMNS = ("fragile", "sensed_before", "feasible", "lifted", "dropped", "crushed")
+FLAG_COLUMNS = ("fragile", "sensed_before", "follows_load", "feasible", "lifted", "dropped", "crushed")
 TEXT_COLUMNS = ("controller", "cause")
 MAX_MAGNITUDE = 1e9  # no saved number is larger (forces are within 1e7 gf, times within an hour)
 MAX_FILE_BYTES = 4_000_000_000  # an episodes file is read whole: about 10 million rows
 
 
 def episode_table(label: str, episodes: Episodes, scenario: Scenario, required: np.ndarray, outcome: Outcome,
-                  servo_gain: float | None, sensed_before: bool) -> pd.DataFrame:  # fmt: skip
+                  servo_gain: float | None, sensed_before: bool,
+                  follows_load: bool = False) -> pd.DataFrame:  # fmt: skip
     """One controller's episodes as rows (EPISODE_COLUMNS)."""
     slip = episodes.slip_grip_gf
     held = outcome.held_grip_gf
     columns = {name: getattr(episodes, name) for name in OBJECT_COLUMNS + TASK_COLUMNS + ["slip_latency_s"]}
-    constants = {name: getattr(scenario, name) for name in HAND_COLUMNS[2:7]}
+    constants = {name: getattr(scenario, name) for name in HAND_COLUMNS[2:9]}
     table = {
         "controller": label,
         "episode": episodes.number,
@@ -50,6 +53,8 @@ def episode_table(label: str, episodes: Episodes, scenario: Scenario, required: 
         **constants,
         "servo_gain_per_s": math.nan if servo_gain is None else servo_gain,
         "sensed_before": sensed_before,
+        "follows_load": follows_load,
+        "seed": episodes.seed,
         "slip_grip_gf": slip,
         "required_grip_gf": required,
         "feasible": feasible(episodes, scenario, required),

@@ -2,9 +2,10 @@
 meets the same ones (common random numbers) and no number depends on how the work is split.
 
 Episode i belongs to block i // BLOCK_EPISODES; a block's objects and disturbances come from the
-stream ``SeedSequence(seed, spawn_key=(block, 0))`` and its sensor noise from ``(block, 1)``,
-always drawn for the whole block. So episode i's object and its noise at control step k are the
-same in a run of any length, in any worker process, for every controller.
+stream ``SeedSequence(seed, spawn_key=(block, 0))``, its lift's sensor noise from ``(block, 1)``
+and the hold's load readings from ``(block, 2)``, always drawn for the whole block. So episode
+i's object and its noise at control step k are the same in a run of any length, in any worker
+process, for every controller.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from smds_cli.control.transport import peak_acceleration_g
 from smds_cli.trials.margins import slip_grip_force_gf
 
 BLOCK_EPISODES = 100
-OBJECT_STREAM, NOISE_STREAM = 0, 1
+OBJECT_STREAM, NOISE_STREAM, HOLD_NOISE_STREAM = 0, 1, 2
 
 
 def _generator(seed: int, block: int, stream: int) -> np.random.Generator:
@@ -166,3 +167,18 @@ def measured(force_gf: np.ndarray, draws: np.ndarray, scenario: Scenario) -> np.
 def lift_steps(scenario: Scenario) -> int:
     """The lift's control steps before ``max_time_s``."""
     return int(math.floor(scenario.max_time_s / scenario.step_s + 1e-9))
+
+
+def hold_reading_draws(episodes: Episodes, steps: int) -> np.ndarray:
+    """Standard normal draws of the load readings in the hold, (episodes, steps): entry (i, k) is
+    episode i's reading at the hold's control step k. A block's draws are the first ``steps`` rows
+    of ``standard_normal((steps, BLOCK_EPISODES))`` from its stream ``(block, 2)``, column = the
+    episode's place in the block; so any ``steps`` gives the same first columns (numpy fills an
+    array draw by draw), in any unit, for every controller."""
+    out = np.empty((episodes.size, steps))
+    blocks = episodes.number // BLOCK_EPISODES
+    for block in np.unique(blocks):
+        mine = np.flatnonzero(blocks == block)
+        draws = _generator(episodes.seed, int(block), HOLD_NOISE_STREAM).standard_normal((steps, BLOCK_EPISODES))
+        out[mine] = draws[:, episodes.number[mine] % BLOCK_EPISODES].T
+    return out

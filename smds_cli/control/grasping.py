@@ -26,8 +26,9 @@ class Liftoff:
     """How each episode's lift went: ``lifted``; ``liftoff_s`` (from the grasp's start) and
     ``steps`` (control steps to lift-off, or to giving up); the grip at lift-off and the hold's
     first command (gf); the largest grip of the lift, its time integral (gf s), when it first
-    passed the crush limit (s from the grasp's start), and when the lift ended (lift-off or
-    giving up). Missing values are NaN."""
+    passed the crush limit (s from the grasp's start), when the lift ended (lift-off or giving
+    up), and the CoF the hand estimated at the last slip point, Ft_read / (2 Fn_read) (eq. 6; a
+    load follower's in the hold). Missing values are NaN."""
 
     lifted: np.ndarray
     liftoff_s: np.ndarray
@@ -38,6 +39,7 @@ class Liftoff:
     impulse_gfs: np.ndarray
     crush_s: np.ndarray
     end_s: np.ndarray
+    cof_estimate: np.ndarray
 
 
 @dataclass
@@ -115,9 +117,12 @@ def margin_liftoff(policy: MarginPolicy, episodes: Episodes, scenario: Scenario)
     command = np.where(state.lifted, np.clip(slip_estimate + margin, 0.0, scenario.grip_limit_gf), np.nan)
     liftoff_s = np.where(state.lifted, state.end_s, np.nan)
     grip = np.where(state.lifted, state.grip, np.nan)
+    usable = state.lifted & seen & (state.last_fn > 0)
+    estimate = np.where(usable, state.last_ft / (2.0 * np.where(usable, state.last_fn, 1.0)), np.nan)
     return Liftoff(
-        state.lifted, liftoff_s, state.steps, grip, command, state.peak, state.impulse, state.crush_s, state.end_s
-    )
+        state.lifted, liftoff_s, state.steps, grip, command, state.peak, state.impulse, state.crush_s, state.end_s,
+        estimate,
+    )  # fmt: skip
 
 
 def _exp_then_linear(start: float, gain: float, rate: float):
@@ -157,8 +162,9 @@ def reactive_liftoff(controller: Reactive, episodes: Episodes, scenario: Scenari
     steps = np.ceil(np.round(end_s / REACTIVE_TICK_S, 9)).astype(int)
     grip = np.where(lifted, np.maximum(slip, start), np.nan)
     return Liftoff(
-        lifted, np.where(lifted, liftoff_s, np.nan), steps, grip, grip, peak, integral_to(end_s), crush_s, end_s
-    )
+        lifted, np.where(lifted, liftoff_s, np.nan), steps, grip, grip, peak, integral_to(end_s), crush_s, end_s,
+        np.full(slip.shape, np.nan),
+    )  # fmt: skip
 
 
 def oracle_liftoff(episodes: Episodes, scenario: Scenario, required_gf: np.ndarray) -> Liftoff:
@@ -174,4 +180,7 @@ def oracle_liftoff(episodes: Episodes, scenario: Scenario, required_gf: np.ndarr
     grip = np.where(lifted, held, np.nan)
     impulse = start * end_s
     steps = np.where(at_once, 0, 1)
-    return Liftoff(lifted, np.where(lifted, end_s, np.nan), steps, grip, grip, peak, impulse, crush_s, end_s)
+    return Liftoff(
+        lifted, np.where(lifted, end_s, np.nan), steps, grip, grip, peak, impulse, crush_s, end_s,
+        np.full(lifted.shape, np.nan),
+    )  # fmt: skip

@@ -44,13 +44,20 @@ class HoldState:
     growth: np.ndarray
     lag_ms: np.ndarray
     servo: np.ndarray
+    floor: np.ndarray
+    base: np.ndarray
+    added: np.ndarray
+    cof_estimate: np.ndarray
+    policy: np.ndarray
     results: dict
 
     @classmethod
     def start(cls, episodes: Episodes, grip: np.ndarray, command: np.ndarray, history: np.ndarray,
-              rate: np.ndarray, growth: np.ndarray, lag_ms: np.ndarray) -> HoldState:  # fmt: skip
+              rate: np.ndarray, growth: np.ndarray, lag_ms: np.ndarray, plan) -> HoldState:  # fmt: skip
         """The state at lift-off: each row's grip and command, sensor history, actuator rate, the
-        servo's growth per control step (1: open-loop) and the sensor's latency in ms."""
+        servo's growth per control step (1: open-loop), the sensor's latency in ms, and from the
+        HoldPlan a load follower's floor (its lift-off command), CoF estimate and policy; its
+        feed-forward starts at the floor, the servo's share at 0 (load_following.py)."""
         n = episodes.size
         zeros, nans = np.zeros(n), np.full(n, np.nan)
         crushed = np.where(grip > episodes.crush_gf, 0.0, np.nan)
@@ -59,7 +66,9 @@ class HoldState:
         return cls(np.arange(n), grip.astype(float), command.astype(float), zeros.copy(), zeros.copy(),
                    np.zeros(n, bool), history, nans.copy(), np.full(n, -1), zeros.copy(), grip.astype(float),
                    crushed, zeros.copy(), np.zeros(n, bool), nans.copy(), rate.astype(float), growth.astype(float),
-                   lag_ms, growth != 1.0, results)  # fmt: skip
+                   lag_ms, growth != 1.0, command.astype(float), command.astype(float), zeros.copy(),
+                   plan.cof_estimate.astype(float),
+                   plan.policy.astype(int), results)  # fmt: skip
 
     def retire(self, leaving: np.ndarray) -> None:
         """Record the leaving episodes' results and keep the others."""

@@ -27,13 +27,15 @@ class Outcome:
     the grip at lift-off and the hold's first command. The hold: the mean grip held, the slide
     (mm) and when it began. The whole episode: the largest grip and the grip's time integral
     (gf s); ``dropped`` (never lifted counts as dropped), ``crushed``, the first failure's
-    ``cause`` (loads.CAUSES, or "none") and time. Times from the grasp's start; missing: NaN."""
+    ``cause`` (loads.CAUSES, or "none") and time; the CoF estimated at lift-off (a margin
+    policy's). Times from the grasp's start; missing: NaN."""
 
     lifted: np.ndarray
     liftoff_s: np.ndarray
     steps: np.ndarray
     liftoff_grip_gf: np.ndarray
     command_gf: np.ndarray
+    cof_estimate: np.ndarray
     held_grip_gf: np.ndarray
     slide_mm: np.ndarray
     slip_s: np.ndarray
@@ -79,6 +81,7 @@ def combine(lift: Liftoff, hold: HoldOutcome, crush_gf: np.ndarray) -> Outcome:
         steps=lift.steps,
         liftoff_grip_gf=lift.liftoff_grip_gf,
         command_gf=lift.command_gf,
+        cof_estimate=lift.cof_estimate,
         held_grip_gf=_spread(hold.mean_grip_gf, up, n),
         slide_mm=_spread(hold.slide_mm, up, n),
         slip_s=slip_s,
@@ -102,13 +105,20 @@ def _liftoff(controller: Controller, episodes: Episodes, scenario: Scenario, req
     return cache[key]
 
 
+def follows_load(controller: Controller) -> bool:
+    return isinstance(controller, MarginController) and controller.follows_load
+
+
 def hold_plan(controller: Controller, lift: Liftoff, scenario: Scenario) -> HoldPlan:
-    """What the hold starts from for the lifted episodes, and the servo it runs."""
+    """What the hold starts from for the lifted episodes, the servo it runs, and for a load
+    follower its policy and the CoF estimated at lift-off."""
     up = lift.lifted
     servo = None if isinstance(controller, Oracle) else controller.servo
     gain = None if servo is None else servo.gain_per_s
     sensed = isinstance(controller, Reactive)
-    return HoldPlan.of(lift.liftoff_grip_gf[up], lift.command_gf[up], gain, sensed, scenario.grip_rate_gfs)
+    policy = controller.policy if follows_load(controller) else None
+    return HoldPlan.of(lift.liftoff_grip_gf[up], lift.command_gf[up], gain, sensed, scenario.grip_rate_gfs,
+                       lift.cof_estimate[up], policy)  # fmt: skip
 
 
 def _split(hold: HoldOutcome, counts: list[int]) -> list[HoldOutcome]:
@@ -121,7 +131,8 @@ def simulate_all(controllers: Sequence[Controller], episodes: Episodes, scenario
     controller's lift (the paper loop's once per margin policy: paper and hybrid:paper lift
     alike), then every controller's hold in one loop (their episodes side by side), so that the
     hold's work per control step is shared."""
-    required, grid = required_grip_gf(episodes, scenario), hold_grid(episodes, scenario)
+    readings = any(follows_load(c) for c in controllers)
+    required, grid = required_grip_gf(episodes, scenario), hold_grid(episodes, scenario, readings)
     cache: dict = {}
     lifts = [_liftoff(c, episodes, scenario, required, cache) for c in controllers]
     ups = [np.flatnonzero(lift.lifted) for lift in lifts]

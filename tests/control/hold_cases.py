@@ -32,9 +32,10 @@ def episodes(count: int = 1, **values):
     return dataclasses.replace(drawn, **arrays)
 
 
-def plan(grip_gf, command_gf=None, gain_per_s=None, sensed_before=False, rate_gfs=3000.0, count: int = 1) -> HoldPlan:
+def plan(grip_gf, command_gf=None, gain_per_s=None, sensed_before=False, rate_gfs=3000.0, count: int = 1,
+         cof_estimate=None, policy=None) -> HoldPlan:  # fmt: skip
     grip = np.broadcast_to(np.asarray(grip_gf, float), (count,)).copy()
-    return HoldPlan.of(grip, command_gf, gain_per_s, sensed_before, rate_gfs)
+    return HoldPlan.of(grip, command_gf, gain_per_s, sensed_before, rate_gfs, cof_estimate, policy)
 
 
 def hold(task, chosen, how):
@@ -54,4 +55,7 @@ def row(task, chosen, how: HoldPlan, i: int = 0) -> dict:
         "sensed_before": how.sensed_before[i],
     }
     values["servo_gain_per_s"], values["grip_rate_gfs"] = how.gain_per_s[i], how.rate_gfs[i]
+    values |= {"follows_load": bool(how.policy[i] >= 0), "cof_estimate": how.cof_estimate[i]}
+    values |= {"noise_relative": task.noise_relative, "noise_gf": task.noise_gf}
+    values |= {"seed": chosen.seed, "episode": int(chosen.number[i])}
     return values

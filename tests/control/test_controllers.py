@@ -1,4 +1,4 @@
-"""Controllers: the names the command line takes (with +reactive, hybrid:SYSTEM and file names
+"""Controllers: the names the command line takes (with +reactive, hybrid:POLICY and file names
 holding ':'), the margin output named, hostile specs as one line, and the human optimum
 interpolated from the table (Tables 3-4) checked at and between its points by hand."""
 
@@ -50,6 +50,16 @@ def test_the_slip_servo_on_top_of_a_margin():
     assert plain.servo is None and servo.servo == SlipServo() and servo.policy == plain.policy
     assert parse_controller("human+reactive").servo == SlipServo()
     assert parse_controller("paper+reactive").policy.label == parse_controller("hybrid:paper").policy.label == "paper"
+    # +reactive: open-loop in the hold with the servo; hybrid: following the load, with the servo
+    assert not parse_controller("paper+reactive").follows_load and parse_controller("hybrid:paper").follows_load
+
+
+@pytest.mark.parametrize(("spec", "kind"), [("hybrid:fixed:0.2", FixedMargin), ("hybrid:human", HumanMargin)])
+def test_any_margin_policy_can_follow_the_load(spec, kind):
+    controller = parse_controller(spec)
+    assert isinstance(controller.policy, kind) and controller.follows_load and controller.servo == SlipServo()
+    # its lift is the policy's own (the same label, so the benchmark lifts it once)
+    assert controller.policy.label == spec.removeprefix("hybrid:")
 
 
 def test_files_and_options(tmp_path, paper_system):

@@ -144,7 +144,8 @@ def _servo_slide_mm(kinetic_ratio: float, latency_s: float) -> tuple[float, floa
     Fn = 600 e^(gamma tau), a = A - B e^(gamma tau) (A = g, B = g 2 mu_k 600 / 500),
     v = v_s + A tau - B / gamma (e^(gamma tau) - 1), x = x_s + v_s tau + A tau^2 / 2
     - B / gamma ((e^(gamma tau) - 1) / gamma - tau); the slide ends where v = 0 again (a root).
-    Returns (the whole slide in mm, the time from the loss to 10 mm of slide in s, NaN if never)."""
+    Returns (the whole slide in mm, the time from the loss to 10 mm of slide in s, NaN if never);
+    keeps in ``sensed_s`` when the slide passes 2 mm/s and falls back under it (s after the loss)."""
     gamma = math.log(1.002) / 0.001
     mu_k = 0.4 * kinetic_ratio
     a0 = G_MM * (500 - 2 * mu_k * 600) / 500
@@ -159,6 +160,7 @@ def _servo_slide_mm(kinetic_ratio: float, latency_s: float) -> tuple[float, floa
         return x_s + v_s * tau + big_a * tau**2 / 2 - big_b / gamma * ((math.exp(gamma * tau) - 1) / gamma - tau)
 
     stop = brentq(speed, math.log(big_a / big_b) / gamma, 5.0)
+    _servo_slide_mm.sensed_s = seen_s - latency_s, brentq(lambda tau: speed(tau) - 2.0, 0.0, stop) + seen_s
     if slide(stop) < 10:
         return slide(stop), math.nan
     ten = math.sqrt(2 * 10 / a0) if x_s >= 10 else seen_s + brentq(lambda tau: slide(tau) - 10, 0.0, stop)

@@ -98,7 +98,8 @@ def test_the_hold_command_comes_from_the_noisy_weight_reading():
 
 def _lift(peak: float) -> Liftoff:
     one = np.ones(1)
-    return Liftoff(one > 0, one * 1.0, one.astype(int), one * 300, one * 300, one * peak, one * 100, one * np.nan, one)
+    nan = one * np.nan
+    return Liftoff(one > 0, one * 1.0, one.astype(int), one * 300, one * 300, one * peak, one * 100, nan, one, nan)
 
 
 def _hold(mean: float, peak: float) -> HoldOutcome:
