@@ -17,6 +17,8 @@ from smds_cli.control.transport import PEAK_PHASE, STANDARD_GRAVITY
 GRAVITY_MM_S2 = STANDARD_GRAVITY * 1000.0
 SLIP_TOLERANCE = 1e-9  # L must pass 2 mu_s Fn by this share to start a slide: a grip that just holds (the
 # oracle's, reactive's at lift-off) must not slide from a rounding
+CAUSE_AFTER_S = 1e-12  # a slide's cause is read this long after its onset: a bump or a friction loss that
+# starts it is then on, however the onset's time rounds (not at the instant before, with only the carry left)
 RESULTS = ("dropped", "drop_ms", "slide", "slip_ms", "cause", "impulse", "peak", "crush_s", "duration_s")
 
 
@@ -279,7 +281,7 @@ def slide_substeps(state: HoldState, episodes: Episodes, scenario: Scenario, row
         held = ramp_value(
             state.grip[rows[new]], state.command[rows[new]], state.rate[rows[new]], at - first_ms * SENSOR_STEP_S
         )
-        state.cause[rows[new]] = slide_cause(chosen, new, at, held)
+        state.cause[rows[new]] = slide_cause(chosen, new, at + CAUSE_AFTER_S, held)
         earlier = state.slip_ms[rows[new]]
         state.slip_ms[rows[new]] = np.where(np.isnan(earlier), first_ms + first[new] + onset[new, first[new]], earlier)
     state.dropped_now[rows], state.drop_ms[rows] = ~np.isnan(drop_ms), drop_ms

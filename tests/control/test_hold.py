@@ -207,3 +207,18 @@ def test_the_default_servo_cannot_save_a_slide_under_kinetic_friction(latency_s)
     assert fast.drop_s[0] == pytest.approx(0.1 + ten_s, abs=0.002)
     fast, brute = both(scenario(hold_s=0.5, hold_step_s=0.001, drop_slide_mm=1e4), chosen, servo)
     assert fast.slide_mm[0] == pytest.approx(whole, rel=0.04) and brute["slide_mm"] == pytest.approx(whole, rel=0.04)
+
+
+@pytest.mark.parametrize("start_s", [0.2, 1.5069173924631938, 0.1 + 1 / 3, 0.7 + 1e-7])
+@pytest.mark.parametrize(("disturbance", "code"), [("bump", 3), ("friction_loss", 4)])
+def test_a_slide_that_a_step_disturbance_starts_is_put_down_to_it(start_s, disturbance, code):
+    # Still (no carry), grip 600 gf on W 500 gf at mu_s 0.5: only the step starts the slide,
+    # a 200 gf bump (L = 700 > 600 gf) or a friction loss of a half (2 mu_s Fn = 300 < 500 gf),
+    # at an instant that is not a whole ms. Its share of L - 2 mu_s Fn is the only positive one,
+    # so the cause is the step's: bump (3) or friction_loss (4), never the carry (2) that a
+    # slide's onset rounded a hair before the step would give.
+    values = {"bump": {"bump_gf": 200.0, "bump_time_s": start_s, "bump_duration_s": 1.0}}
+    values["friction_loss"] = {"friction_loss_fraction": 0.5, "friction_loss_time_s": start_s}
+    fast = hold(scenario(hold_s=2.0), episodes(**values[disturbance]), plan(600.0))
+    assert fast.dropped[0] and fast.cause[0] == code
+    assert fast.slip_s[0] == pytest.approx(start_s, abs=1e-9)
