@@ -17,6 +17,8 @@ from smds_cli.control.transport import PEAK_PHASE, STANDARD_GRAVITY
 GRAVITY_MM_S2 = STANDARD_GRAVITY * 1000.0
 SLIP_TOLERANCE = 1e-9  # L must pass 2 mu_s Fn by this share to start a slide: a grip that just holds (the
 # oracle's, reactive's at lift-off) must not slide from a rounding
+CAUSE_AFTER_S = 1e-12  # a slide's cause is read this long after its onset: a bump or a friction loss that
+# starts it is then on, however the onset's time rounds (not at the instant before, with only the carry left)
 RESULTS = ("dropped", "drop_ms", "slide", "slip_ms", "cause", "impulse", "peak", "crush_s", "duration_s")
 
 
@@ -44,13 +46,20 @@ class HoldState:
     growth: np.ndarray
     lag_ms: np.ndarray
     servo: np.ndarray
+    floor: np.ndarray
+    base: np.ndarray
+    added: np.ndarray
+    cof_estimate: np.ndarray
+    policy: np.ndarray
     results: dict
 
     @classmethod
     def start(cls, episodes: Episodes, grip: np.ndarray, command: np.ndarray, history: np.ndarray,
-              rate: np.ndarray, growth: np.ndarray, lag_ms: np.ndarray) -> HoldState:  # fmt: skip
+              rate: np.ndarray, growth: np.ndarray, lag_ms: np.ndarray, plan) -> HoldState:  # fmt: skip
         """The state at lift-off: each row's grip and command, sensor history, actuator rate, the
-        servo's growth per control step (1: open-loop) and the sensor's latency in ms."""
+        servo's growth per control step (1: open-loop), the sensor's latency in ms, and from the
+        HoldPlan a load follower's floor (its lift-off command), CoF estimate and policy; its
+        feed-forward starts at the floor, the servo's share at 0 (load_following.py)."""
         n = episodes.size
         zeros, nans = np.zeros(n), np.full(n, np.nan)
         crushed = np.where(grip > episodes.crush_gf, 0.0, np.nan)
@@ -59,7 +68,9 @@ class HoldState:
         return cls(np.arange(n), grip.astype(float), command.astype(float), zeros.copy(), zeros.copy(),
                    np.zeros(n, bool), history, nans.copy(), np.full(n, -1), zeros.copy(), grip.astype(float),
                    crushed, zeros.copy(), np.zeros(n, bool), nans.copy(), rate.astype(float), growth.astype(float),
-                   lag_ms, growth != 1.0, results)  # fmt: skip
+                   lag_ms, growth != 1.0, command.astype(float), command.astype(float), zeros.copy(),
+                   plan.cof_estimate.astype(float),
+                   plan.policy.astype(int), results)  # fmt: skip
 
     def retire(self, leaving: np.ndarray) -> None:
         """Record the leaving episodes' results and keep the others."""
@@ -270,7 +281,7 @@ def slide_substeps(state: HoldState, episodes: Episodes, scenario: Scenario, row
         held = ramp_value(
             state.grip[rows[new]], state.command[rows[new]], state.rate[rows[new]], at - first_ms * SENSOR_STEP_S
         )
-        state.cause[rows[new]] = slide_cause(chosen, new, at, held)
+        state.cause[rows[new]] = slide_cause(chosen, new, at + CAUSE_AFTER_S, held)
         earlier = state.slip_ms[rows[new]]
         state.slip_ms[rows[new]] = np.where(np.isnan(earlier), first_ms + first[new] + onset[new, first[new]], earlier)
     state.dropped_now[rows], state.drop_ms[rows] = ~np.isnan(drop_ms), drop_ms
