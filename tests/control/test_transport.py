@@ -24,12 +24,23 @@ def test_acceleration_is_the_second_derivative_of_the_position():
     assert acceleration_m_s2(np.array([-0.5, 1.5]), distance, duration).tolist() == [0.0, 0.0]
 
 
-def test_peaks_of_the_named_scenarios():
-    # The issue: gentle 0.1-0.2 m in 1.0 s peaks at about 0.12 g, brisk 0.3 m in 0.6 s at about 0.5 g.
-    assert peak_acceleration_g(0.2, 1.0) == pytest.approx(0.118, abs=0.001)
-    assert peak_acceleration_g(0.3, 0.6) == pytest.approx(0.49, abs=0.01)
-    dense = acceleration_m_s2(np.linspace(0, 1, 100001), 0.2, 1.0).max() / STANDARD_GRAVITY
-    assert peak_acceleration_g(0.2, 1.0) == pytest.approx(dense, rel=1e-8)
+@pytest.mark.parametrize(
+    ("distance", "duration", "peak_g"),
+    [
+        (0.3, 0.8, 0.2760),  # everyday's fastest move: its description's 0.28 g
+        (0.05, 1.6, 0.0115),  # everyday's slowest: 0.01 g
+        (0.2, 1.2, 0.0818),  # calm's fastest: "at most 0.08 g"
+        (0.2, 1.0, 0.1177),  # rough's slowest: 0.12 g
+        (0.4, 0.6, 0.6541),  # rough's fastest: 0.65 g
+    ],
+    ids=["everyday-fastest", "everyday-slowest", "calm-fastest", "rough-slowest", "rough-fastest"],
+)
+def test_peaks_of_the_named_scenarios(distance, duration, peak_g):
+    # Hand-computed from the minimum-jerk closed form, peak 10 / sqrt(3) D / T^2 at s = 1/2 -
+    # sqrt(3)/6, over g = 9.80665 m/s^2: the peaks the named scenarios' descriptions state.
+    assert peak_acceleration_g(distance, duration) == pytest.approx(peak_g, abs=1e-4)
+    dense = acceleration_m_s2(np.linspace(0, duration, 100001), distance, duration).max() / STANDARD_GRAVITY
+    assert peak_acceleration_g(distance, duration) == pytest.approx(dense, rel=1e-8)
 
 
 @settings(max_examples=60)
