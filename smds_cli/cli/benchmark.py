@@ -38,7 +38,8 @@ def benchmark_command(
         str,
         typer.Option(
             help="Comma list: paper, a .fis/.json file, fixed:K, human[:FILE], any of these +reactive, "
-            "hybrid:SYSTEM, reactive[:gain_per_s=G], oracle."
+            "hybrid:POLICY (one of these but +reactive, following the load read, with the servo), "
+            "reactive[:gain_per_s=G], oracle."
         ),
     ] = DEFAULT_CONTROLLERS,
     scenario: Annotated[
