@@ -22,8 +22,8 @@ KINDS = {  # kind of controller: its members here
     "constant margin": [f"fixed:{k:g}" for k in (0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.6, 0.8)],
     "SMDS, open-loop": ["paper"],
     "slip feedback": ["reactive", "paper+reactive", "fixed:0.2+reactive"],
-    "load feed-forward + feedback": ["hybrid:paper", "hybrid:fixed:0.1", "hybrid:fixed:0.2", "hybrid:fixed:0.4"],
-}
+    "load feed-forward + feedback": ["hybrid:paper"] + [f"hybrid:fixed:{k:g}" for k in (0.1, 0.15, 0.2, 0.3, 0.4)],
+}  # hybrid:fixed:0.15 and 0.3: the curve bends between 0.1 and 0.2, where hybrid:paper's grip falls
 SHOWN = ["paper", "paper+reactive", "hybrid:paper", "hybrid:fixed:0.2", "human", "reactive"]
 SHOWN += ["fixed:0.1", "fixed:0.2", "fixed:0.4", "fixed:0.6"]
 FAST_CARRY = {"move_distance_m": {"uniform": [0.2, 0.3]}, "move_duration_s": {"uniform": [0.6, 0.75]}}
