@@ -41,7 +41,7 @@ from smds_cli.errors import OutputError, SmdsError
 try:  # POSIX; elsewhere concurrent runs into one folder are not serialised
     import fcntl
 except ImportError:  # pragma: no cover - Windows
-    fcntl = None
+    fcntl = None  # type: ignore[assignment]
 
 TEMPORARY_SUFFIX = ".tmp"
 
@@ -321,7 +321,10 @@ def write_texts_together(texts: list[tuple[Path, str]], protected: Iterable[Path
     """Write several files (path, UTF-8 text) as one (see :func:`write_together`)."""
 
     def writer(text: str) -> Callable[[Path], None]:
-        return lambda temporary: temporary.write_text(text, encoding="utf-8", newline="\n")
+        def write(temporary: Path) -> None:
+            temporary.write_text(text, encoding="utf-8", newline="\n")
+
+        return write
 
     return write_together([(Path(path), writer(text)) for path, text in texts], protected)
 

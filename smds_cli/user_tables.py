@@ -67,8 +67,8 @@ def read_csv_table(
     except OSError as problem:
         raise error(f"{path}: cannot read ({problem.strerror or problem})") from None
     if extra and not lenient:
-        line, problem = next(iter(extra.values()))
-        raise error(f"{path}: line {line} has {problem}")
+        line, what = next(iter(extra.values()))
+        raise error(f"{path}: line {line} has {what}")
     table.columns = [str(c).strip() for c in table.columns]
     table.attrs["extra_fields"] = extra
     return table

@@ -15,7 +15,7 @@ import os
 import signal
 import threading
 from collections.abc import Callable, Iterable, Iterator
-from typing import TypeVar
+from typing import Any, TypeVar
 
 Batch = TypeVar("Batch")
 Result = TypeVar("Result")
@@ -83,7 +83,7 @@ class _DeferredInterrupt:
 
     def __init__(self) -> None:
         self.pending = False
-        self.previous = None
+        self.previous: Any = None  # the handler signal.signal returned
 
     def __enter__(self) -> _DeferredInterrupt:
         if threading.current_thread() is threading.main_thread():

@@ -123,12 +123,16 @@ def assemble(ft: Variable, fn: Variable, table_gf: np.ndarray, kind: SystemKind 
     sets = output_sets_for(table)
     output = _output_variable(sets, kind, "Sm_s")
     rules = cell_rules(table, sets)
-    common = {"and_method": "prod", "description": DESCRIPTIONS[kind]}
+    description = DESCRIPTIONS[kind]
     if kind == "sugeno":
-        return FuzzySystem("smds-designed", "sugeno", (ft, fn), (output,), rules, defuzzification="wtaver", **common)
+        return FuzzySystem(
+            "smds-designed", "sugeno", (ft, fn), (output,), rules,
+            and_method="prod", defuzzification="wtaver", description=description,
+        )  # fmt: skip
     return FuzzySystem(
-        "smds-designed", "mamdani", (ft, fn), (output,), rules, implication="prod", aggregation="sum", **common
-    )
+        "smds-designed", "mamdani", (ft, fn), (output,), rules,
+        and_method="prod", implication="prod", aggregation="sum", description=description,
+    )  # fmt: skip
 
 
 def cell_words(system: FuzzySystem) -> list[list[str]]:
@@ -136,7 +140,7 @@ def cell_words(system: FuzzySystem) -> list[list[str]]:
     with their weights ('0.63 N + 0.37 M')."""
     ft, fn = system.inputs
     output = system.outputs[0]
-    parts: dict[tuple[int, int], list[str]] = {}
+    parts: dict[tuple[int, ...], list[str]] = {}
     for rule in system.rules:
         name = output.terms[rule.consequent[0] - 1].name
         parts.setdefault(rule.antecedent, []).append(name if rule.weight == 1 else f"{rule.weight:g} {name}")

@@ -40,7 +40,7 @@ def with_points(system: FuzzySystem, points: int) -> FuzzySystem:
 def _trapezoids(system: FuzzySystem, output: int) -> np.ndarray:
     """(sets, 4) corners a, b, c, d of the output's sets, or an error naming what is not one."""
     variable = system.outputs[output]
-    corners = []
+    corners: list[tuple[float, ...]] = []
     for term in variable.terms:
         if term.shape == "trimf":
             corners.append((term.params[0], term.params[1], term.params[1], term.params[2]))

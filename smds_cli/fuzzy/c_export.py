@@ -83,7 +83,8 @@ def membership_expression(shape: str, params: tuple[float, ...], x: str, ct: CTy
         left = f"({x} <= {n(c1)} ? {_gaussian(x, s1, c1, ct)} : {n(1.0)})"
         return f"({left} * ({x} >= {n(c2)} ? {_gaussian(x, s2, c2, ct)} : {n(1.0)}))"
     if shape == "gbellmf":
-        return _bell(x, *params, ct)
+        a, b, c = params
+        return _bell(x, a, b, c, ct)
     if shape == "sigmf":
         return _sigmoid(x, params[0], params[1], ct)
     if shape == "dsigmf":
@@ -106,8 +107,8 @@ def _degree_lines(system: FuzzySystem, ct: CType) -> list[str]:
         for row, column in zip(rows.tolist(), params.T.tolist()):
             args = ", ".join(ct.number(v, f"input {system.inputs[i].name!r} set") for v in column)
             lines.append(f"    degree[{row}] = smds_trapezoid(x[{i}], {args});")
-    for i, row, shape, params in compiled.other_terms:
-        lines.append(f"    degree[{row}] = {membership_expression(shape, params, f'x[{i}]', ct)};")
+    for i, row, shape, term_params in compiled.other_terms:
+        lines.append(f"    degree[{row}] = {membership_expression(shape, term_params, f'x[{i}]', ct)};")
     if compiled.negated:
         k = compiled.n_terms
         lines.append(f"    for (i = 0; i < {k}; ++i) degree[{k} + i] = {ct.number(1.0)} - degree[i];")

@@ -66,11 +66,11 @@ def lut_c_files(system: FuzzySystem, table: LookupTable, header_name: str, real:
     axis_lines = [
         f"static const {ct.real} smds_nodes{i}[{a.size}] = {ct.numbers(a)};" for i, a in enumerate(table.axes)
     ]
-    bounds = ", ".join(
+    bound_text = ", ".join(
         f"{v.name} {b:g} (largest found {m:.3g})" for v, b, m in zip(system.outputs, table.bound, table.measured)
     )
-    nodes = " x ".join(str(a.size) for a in table.axes)
-    what = f"a lookup table of {nodes} nodes, multilinear; within {bounds}; {ct.real}"
+    node_counts = " x ".join(str(a.size) for a in table.axes)
+    what = f"a lookup table of {node_counts} nodes, multilinear; within {bound_text}; {ct.real}"
     source = "\n".join(
         [
             f"/* {comment_text(header_name[:-2])}.c: the fuzzy system '{comment_text(system.name)}' as a lookup table "

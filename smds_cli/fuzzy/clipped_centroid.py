@@ -42,7 +42,8 @@ def build_clip_tables(table: np.ndarray, sample_x: np.ndarray) -> ClipTables | N
     """The tables for a (sets, samples) membership table; None past MAX_SUBSETS subsets or
     MAX_VALUES sample values kept (the evaluator then aggregates the sampled sets instead)."""
     found: list[tuple[tuple[int, ...], np.ndarray]] = []
-    stack = [((g,), table[g]) for g in range(table.shape[0]) if (table[g] > 0).any()][::-1]
+    stack: list[tuple[tuple[int, ...], np.ndarray]] = []
+    stack += [((g,), table[g]) for g in range(table.shape[0] - 1, -1, -1) if (table[g] > 0).any()]
     held = table.size  # sample values of the subsets' shapes found or waiting (all kept to the end)
     while stack:
         members, shape = stack.pop()

@@ -75,9 +75,9 @@ def _output_plan(system: FuzzySystem, output: int) -> OutputPlan:
         literals = [(int(consequents[r]),) for r in feeding]
         group_rules = tuple(np.array([r]) for r in feeding)
     else:
-        literals = sorted({int(consequents[r]) for r in feeding})
-        group_rules = tuple(feeding[consequents[feeding] == lit] for lit in literals)
-        literals = [(lit,) for lit in literals]
+        terms = sorted({int(consequents[r]) for r in feeding})
+        group_rules = tuple(feeding[consequents[feeding] == term] for term in terms)
+        literals = [(term,) for term in terms]
     sugeno_terms = np.zeros((len(system.rules), len(system.inputs) + 1))
     if system.type == "sugeno":
         for r in feeding:

@@ -22,6 +22,7 @@ import os
 import re
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 from smds_cli.errors import FisFormatError, SmdsError, brief
 from smds_cli.files import write_text_atomic
@@ -118,13 +119,13 @@ def dumps(system: FuzzySystem) -> str:
     return text
 
 
-def _system_settings(section: Section, source: str) -> tuple[dict[str, str], dict[str, tuple[int, int]]]:
+def _system_settings(section: Section, source: str) -> tuple[dict[str, Any], dict[str, tuple[int, int]]]:
     """The [System] methods and names, and the declared counts as (count, line).
 
     A key set twice takes its later value, as MATLAB's readfis (which evaluates each line) does,
     with a warning naming both lines.
     """
-    settings: dict[str, str] = {}
+    settings: dict[str, Any] = {}  # text, checked by FuzzySystem
     counts: dict[str, tuple[int, int]] = {}
     seen: dict[str, int] = {}
     for line, key, value in section.entries:

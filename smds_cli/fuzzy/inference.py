@@ -36,6 +36,10 @@ from smds_cli.fuzzy.membership import membership, trapezoids
 from smds_cli.fuzzy.single_case import evaluate_one
 
 if TYPE_CHECKING:
+    from collections.abc import Mapping
+
+    import pandas as pd
+
     from smds_cli.fuzzy.compiled import CompiledSystem, OutputPlan
     from smds_cli.fuzzy.system import FuzzySystem
 
@@ -73,8 +77,8 @@ def _literal_matrix(compiled: CompiledSystem, inputs_t: np.ndarray) -> np.ndarra
     for i, (rows, params) in enumerate(zip(compiled.trapezoid_rows, compiled.trapezoid_params)):
         if rows.size:
             literals[rows] = trapezoids(inputs_t[i], params)
-    for i, row, shape, params in compiled.other_terms:
-        literals[row] = membership(shape, inputs_t[i], params)
+    for i, row, shape, term_params in compiled.other_terms:
+        literals[row] = membership(shape, inputs_t[i], term_params)
     if compiled.negated:  # complements only when some rule says NOT
         np.subtract(1.0, literals[:k], out=literals[k : 2 * k])
     literals[2 * k] = 1.0
@@ -147,7 +151,7 @@ def _group_codes(active: np.ndarray) -> np.ndarray:
     dtype = np.uint16 if n_groups <= 16 else np.uint64
     codes = np.zeros(active.shape[1], dtype=dtype)
     for g in range(n_groups):
-        codes |= active[g].astype(dtype) << dtype(g)
+        codes |= active[g].astype(dtype) << dtype(g)  # type: ignore[misc]  # numpy's stubs: uint |= uint
     return codes
 
 
@@ -261,24 +265,25 @@ def _evaluate_arrays(system: FuzzySystem, array: np.ndarray, keep_firing: bool) 
     check_result_size(system, n, keep_firing)
     step = rows_per_pass(system)
     outputs = np.empty((n, len(system.outputs)))
-    firing_all = np.empty((len(system.rules), n)) if keep_firing else None
-    buffer = None if keep_firing else np.empty((len(system.rules), min(n, step)))
+    # The firing strengths of every row when kept, else one pass's worth reused by every pass.
+    firing_all = np.empty((len(system.rules), n if keep_firing else min(n, step)))
     for start in range(0, n, step):
         chunk_t = np.ascontiguousarray(array[start : start + step].T)
         stop = start + chunk_t.shape[1]
-        out = firing_all[:, start:stop] if keep_firing else buffer[:, : stop - start]
+        out = firing_all[:, start:stop] if keep_firing else firing_all[:, : stop - start]
         firing = _fire(system, compiled, _literal_matrix(compiled, chunk_t), out=out)
-        total = firing.sum(axis=0) if system.type == "sugeno" else None
-        for o, plan in enumerate(compiled.plans):
-            if system.type == "mamdani":
+        if system.type == "mamdani":
+            for o, plan in enumerate(compiled.plans):
                 outputs[start:stop, o] = _mamdani_output(system, plan, firing)
-                continue
+            continue
+        total = firing.sum(axis=0)
+        for o, plan in enumerate(compiled.plans):
             values = _sugeno_output(system, plan, firing, chunk_t, total)
             bad = np.flatnonzero(~np.isfinite(values) & (total > 0))
             if bad.size:
                 raise overflow_error(system, o, start + int(bad[0]))
             outputs[start:stop, o] = values
-    return outputs, firing_all
+    return outputs, (firing_all if keep_firing else None)
 
 
 def _evaluate_single(system: FuzzySystem, array: np.ndarray, warn: bool, keep_firing: bool, policy: str) -> Evaluation:
@@ -310,7 +315,7 @@ def _evaluate_single(system: FuzzySystem, array: np.ndarray, warn: bool, keep_fi
 
 def evaluate(
     system: FuzzySystem,
-    inputs: np.ndarray,
+    inputs: np.ndarray | pd.DataFrame | Mapping,
     *,
     warn: bool = True,
     keep_firing: bool = True,

@@ -54,8 +54,8 @@ def _tokens(text: str, where: str) -> list[_Token]:
             raise FisFormatError(f"{where}: expected a number, pi or + - * / ( ), but got {bad!r} in {excerpt(text)}")
         if name is not None and name not in _NAMES:
             raise FisFormatError(f"{where}: expected a number, but got {excerpt(name, 30)} (known names: pi, Inf, NaN)")
-        value = float(number) if number is not None else _NAMES.get(name, math.nan)
-        spaced = match.start(match.lastindex) > match.start()
+        value = float(number) if number is not None else _NAMES.get(name or "", math.nan)
+        spaced = match.start(match.lastindex or 0) > match.start()
         found.append(("number" if operator is None else operator, value, match.group().strip(), spaced))
     spaced_after = [entry[3] for entry in found[1:]] + [True]
     return [
@@ -80,6 +80,11 @@ class _Parser:
     def peek(self) -> _Token | None:
         return self.tokens[self.position] if self.position < len(self.tokens) else None
 
+    def next_is(self, kind: str) -> bool:
+        """Whether the next token is one of ``kind`` (False at the end)."""
+        token = self.peek()
+        return token is not None and token.kind == kind
+
     def fail(self, expected: str) -> FisFormatError:
         token = self.peek()
         found = excerpt(token.text, 30) if token else "the end"
@@ -89,7 +94,7 @@ class _Parser:
         values = []
         while self.peek() is not None:
             values.append(self.expression(0, top=True))
-            if self.peek() is not None and self.peek().kind == ",":
+            if self.next_is(","):
                 self.position += 1
                 if self.peek() is None:
                     raise self.fail("a number after ','")
@@ -127,7 +132,7 @@ class _Parser:
         if depth >= _MAX_DEPTH:
             raise FisFormatError(f"{self.where}: parentheses nested deeper than {_MAX_DEPTH} in {excerpt(self.text)}")
         value = self.expression(depth + 1)
-        if self.peek() is None or self.peek().kind != ")":
+        if not self.next_is(")"):
             raise self.fail("')'")
         self.position += 1
         return sign * value

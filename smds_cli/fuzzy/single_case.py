@@ -112,6 +112,7 @@ def _fire_sparse(system: FuzzySystem, plan: ScalarPlan, literals: list[float]) -
     The cost is linear in the number of rules whatever the number of inputs (enumerating the
     combinations of active terms instead grows as their product).
     """
+    assert plan.rules_by_row is not None  # the caller's condition
     candidates: list[tuple[int, ...]] = []
     fewest = -1
     for rows, by_row in zip(plan.input_rows, plan.rules_by_row):

@@ -278,8 +278,8 @@ def _settings_problems(system: FuzzySystem) -> list[str]:
         if value not in allowed:
             problems.append(f"{attribute} must be one of {', '.join(allowed)}, but got {value!r}")
     if system.defuzzification not in DEFUZZIFICATION[system.type]:
-        allowed = ", ".join(DEFUZZIFICATION[system.type])
-        problems.append(f"{system.type} defuzzification must be one of {allowed}, but got {system.defuzzification!r}")
+        methods = ", ".join(DEFUZZIFICATION[system.type])
+        problems.append(f"{system.type} defuzzification must be one of {methods}, but got {system.defuzzification!r}")
     if not (_is_index(system.points) and MIN_POINTS <= system.points <= MAX_POINTS):
         problems.append(f"points must be a whole number from {MIN_POINTS} to {MAX_POINTS:,}, but got {system.points!r}")
     return problems

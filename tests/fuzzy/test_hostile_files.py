@@ -110,18 +110,19 @@ CASES = {
 
 @contextlib.contextmanager
 def time_budget(seconds: int):
-    """Fail, rather than hang, past ``seconds``."""
+    """Fail, rather than hang, past ``seconds`` of this process's CPU time (not wall time: a
+    loaded machine must not fail a linear reader, only a quadratic one or a hang may)."""
 
     def expire(signum, frame):
-        raise TimeoutError(f"over the {seconds} s budget")
+        raise TimeoutError(f"over the {seconds} s CPU budget")
 
-    previous = signal.signal(signal.SIGALRM, expire)
-    signal.alarm(seconds)
+    previous = signal.signal(signal.SIGPROF, expire)
+    signal.setitimer(signal.ITIMER_PROF, seconds)
     try:
         yield
     finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, previous)
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, previous)
 
 
 def random_rows(system: FuzzySystem, n: int, seed: int = 1) -> np.ndarray:
