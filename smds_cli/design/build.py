@@ -59,7 +59,6 @@ from smds_cli.files import check_output_file, write_texts_together
 from smds_cli.fuzzy import fis_file, json_file
 from smds_cli.fuzzy.system import FuzzySystem
 from smds_cli.trials.bootstrap import resampled_optima
-from smds_cli.trials.optimum import OptimumOptions
 from smds_cli.trials.trial_table import TrialTable
 
 DEFAULT_LABEL = "default"
@@ -91,7 +90,7 @@ class MethodFit:
     cross_validation: dict[str, float]
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Design:
     """A designed SMDS, how it was chosen and how well it fits.
 
@@ -215,7 +214,7 @@ def _subject_optima(
     """(resamples, points) optima of the training points over resamples of the subjects, drawn
     as ``smds analyze --bootstrap`` draws them, once the trials are shown to be the table's."""
     ok = matched_trials(human, points, trials, settings)
-    options = OptimumOptions()
+    options = settings.optimum
     return resampled_optima(
         ok,
         points,
@@ -280,23 +279,23 @@ def build_fis(
             points, optima, result.sets, chosen.smoothing, settings, spread_progress
         )
     return Design(
-        chosen.system,
-        chosen.label,
-        chosen.smoothing,
-        table_gf,
-        words,
-        sources,
-        chosen.fit,
-        chosen.cross_validation,
-        fit_figures(reference, points) if reference is not None else None,
-        methods,
-        selection,
-        monotonicity_table(checked),
-        resolution_table(checked),
-        spread,
-        spread_of,
-        title,
-        notes,
+        system=chosen.system,
+        label=chosen.label,
+        smoothing=chosen.smoothing,
+        table_gf=table_gf,
+        rule_words=words,
+        rule_sources=sources,
+        fit=chosen.fit,
+        cross_validation=chosen.cross_validation,
+        paper_fit=fit_figures(reference, points) if reference is not None else None,
+        methods=methods,
+        selection=selection,
+        monotonicity=monotonicity_table(checked),
+        resolution=resolution_table(checked),
+        spread=spread,
+        spread_of=spread_of,
+        spread_title=title,
+        notes=notes,
     )
 
 

@@ -4,7 +4,8 @@ their subjects are resampled."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import dataclasses
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
@@ -24,7 +25,7 @@ MAX_BOOTSTRAP = 100_000  # resampled designs, one linear program each (1000 take
 MATCH_TOLERANCE = 1e-9  # relative: a point's optimum from the trials must be the human table's to this
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class DesignSettings:
     """How many sets each input gets, the grip limit, the smoothing, the kind of system, and
     the bootstrap.
@@ -35,7 +36,9 @@ class DesignSettings:
     allows). ``bootstrap`` resamples (seeded by ``seed``, at most MAX_BOOTSTRAP) measure the
     spread of the design's output: of the points, or, given the trials behind them, of the
     subjects, each point's optimum taken by ``estimator`` (None: the paper's lowest-14
-    average; it applies only to resampled subjects).
+    average; it applies only to resampled subjects), with the lowest count, margin resolution
+    and quantile of ``optimum`` (how the trial set's points were reduced: the paper's Table 2
+    by default, as ``analyze`` reduces them by default).
     """
 
     ft_sets: int = 5
@@ -47,6 +50,7 @@ class DesignSettings:
     seed: int = 0
     estimator: Estimator | None = None
     kind: SystemKind = "mamdani"
+    optimum: OptimumOptions = field(default_factory=OptimumOptions)
 
     def __post_init__(self) -> None:
         check_settings(self, DesignError, ("grip_limit_gf",), {"ft_sets": 3, "fn_sets": 3, "bootstrap": 0, "seed": 0})
@@ -165,9 +169,10 @@ def matched_trials(
     _check_same_points(human, table)
     ok = table.ok
     estimator = settings.resampled_estimator
+    options = dataclasses.replace(settings.optimum, estimator=estimator)
     for point in points.itertuples(index=False):
         margins = ok.loc[(ok["weight_gf"] == point.weight_gf) & (ok["cof"] == point.cof), "sm_gf"].to_numpy(float)
-        optimum = estimate_optimum(margins, OptimumOptions(estimator=estimator))[0]
+        optimum = estimate_optimum(margins, options)[0]
         agrees = abs(optimum - point.sm_gf) <= MATCH_TOLERANCE * max(1.0, abs(point.sm_gf))
         if margins.size != point.n_used or not agrees:
             raise InputDataError(

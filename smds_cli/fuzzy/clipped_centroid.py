@@ -25,7 +25,7 @@ MAX_SUBSETS = 4096
 MAX_VALUES = 1 << 22  # sample values held over all subsets (32 MB a table); past it, the sampled path
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class ClipTables:
     """Per overlapping subset of implied sets: its sorted sample values and prefix sums."""
 
@@ -70,13 +70,13 @@ def build_clip_tables(table: np.ndarray, sample_x: np.ndarray) -> ClipTables | N
         fields["moment"].append(np.r_[0.0, np.cumsum(x * values)])
         fields["x_from"].append(np.r_[np.cumsum(x[::-1])[::-1], 0.0])
     return ClipTables(
-        tuple(fields["members"]),
-        tuple(fields["masks"]),
-        tuple(fields["signs"]),
-        tuple(fields["values"]),
-        tuple(fields["area"]),
-        tuple(fields["moment"]),
-        tuple(fields["x_from"]),
+        members=tuple(fields["members"]),
+        masks=tuple(fields["masks"]),
+        signs=tuple(fields["signs"]),
+        values=tuple(fields["values"]),
+        area_below=tuple(fields["area"]),
+        moment_below=tuple(fields["moment"]),
+        x_from=tuple(fields["x_from"]),
     )
 
 

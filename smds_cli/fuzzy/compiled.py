@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from smds_cli.fuzzy.system import FuzzySystem
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class OutputPlan:
     """One output's implied sets: which rules feed each and its shape on the sample points."""
 
@@ -39,7 +39,7 @@ class OutputPlan:
         return [tuple(span) for span in self.group_span.tolist()]
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class CompiledSystem:
     """A fuzzy system as arrays: input term parameters, rule gather indices, output plans."""
 
@@ -100,7 +100,15 @@ def _output_plan(system: FuzzySystem, output: int) -> OutputPlan:
     min_max_centroid = (system.implication, system.aggregation, system.defuzzification) == ("min", "max", "centroid")
     if system.type == "mamdani" and min_max_centroid and len(group_rules) <= 63:
         clip = build_clip_tables(table, sample_x)
-    return OutputPlan(sample_x, group_rules, table, span, sugeno_terms, (low + high) / 2.0, clip)
+    return OutputPlan(
+        sample_x=sample_x,
+        group_rules=group_rules,
+        group_table=table,
+        group_span=span,
+        sugeno_terms=sugeno_terms,
+        midpoint=(low + high) / 2.0,
+        clip=clip,
+    )
 
 
 def compile_system(system: FuzzySystem) -> CompiledSystem:

@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from smds_cli.fuzzy.system import FuzzySystem
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class ScalarPlan:
     """The compiled system's index arrays as Python lists, for float-by-float evaluation.
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from collections import Counter
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 from functools import cached_property
 from typing import Literal
 
@@ -113,6 +113,7 @@ class FuzzySystem:
     inputs: tuple[Variable, ...]
     outputs: tuple[Variable, ...]
     rules: tuple[Rule, ...]
+    _: KW_ONLY  # the methods by name: FuzzySystem(name, type, inputs, outputs, rules, and_method="prod")
     and_method: AndMethod = "min"
     or_method: OrMethod = "max"
     implication: ImplicationMethod = "min"

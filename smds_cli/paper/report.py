@@ -39,7 +39,7 @@ _EXPLANATIONS = [
 KNOWN = {(table, float(weight), float(cof)): text for table, weight, cof, text in _EXPLANATIONS}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Report:
     """What reproduce found: per-table agreement, discrepancies, and the files it wrote."""
 

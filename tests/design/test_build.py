@@ -26,6 +26,7 @@ from smds_cli.fuzzy.loading import load_fis
 from smds_cli.trials.bootstrap import resampled_optima
 from smds_cli.trials.human_table import read_human_table, validate_human_table
 from smds_cli.trials.margins import lower_quantile, safety_margin_pct
+from smds_cli.trials.optimum import OptimumOptions
 from smds_cli.trials.trial_table import validate_trial_table
 
 PAPER_SMDS_MAE_GF = 5.449  # the paper's SMDS on its 15 human points (Tables 3 and 9), MATLAB-exact
@@ -385,3 +386,20 @@ def test_the_written_design_reads_back_to_the_same_outputs(built, tmp_path):
     _, cases = input_grid(built.system, 31)
     for path in written:
         np.testing.assert_array_equal(load_fis(path).evaluate(cases), built.system.evaluate(cases))
+
+
+def test_the_subject_bootstrap_reduces_trials_as_the_table_was_reduced(human, paper_system):
+    # A table of each point's lower median (quantile 0.5) of its trials: the design's settings
+    # say so (optimum quantile 0.5) and it is accepted; the paper's default quantile (0.2) does
+    # not give the table's values and is refused, as it was silently assumed before.
+    trials = paper_trials(human, subject_offsets_gf=np.arange(14))
+    ok = trials.ok
+    median_table = human.copy()
+    for index, point in human[human["status"] == "ok"].iterrows():
+        at = ok[(ok["weight_gf"] == point.weight_gf) & (ok["cof"] == point.cof)]["sm_gf"].to_numpy()
+        median_table.loc[index, "sm_gf"] = lower_quantile(at, 0.5)
+    stated = DesignSettings(bootstrap=5, seed=1, estimator="quantile", optimum=OptimumOptions(quantile=0.5))
+    design = build_fis(median_table, stated, None, trials=trials)
+    assert (design.spread["sd_sm_gf"] > 0).all()
+    with pytest.raises(InputDataError, match="quantile optimum of"):
+        build_fis(median_table, DesignSettings(bootstrap=5, seed=1, estimator="quantile"), None, trials=trials)

@@ -48,11 +48,11 @@ def strip_extras(system: FuzzySystem) -> FuzzySystem:
         tuple(map(plain, system.inputs)),
         tuple(map(plain, system.outputs)),
         system.rules,
-        system.and_method,
-        system.or_method,
-        system.implication,
-        system.aggregation,
-        system.defuzzification,
+        and_method=system.and_method,
+        or_method=system.or_method,
+        implication=system.implication,
+        aggregation=system.aggregation,
+        defuzzification=system.defuzzification,
     )
 
 

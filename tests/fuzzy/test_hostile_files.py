@@ -8,6 +8,7 @@ runs under a 5 s alarm, so a hang fails the test instead of stalling the suite.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import random
 import signal
 import warnings
@@ -142,9 +143,7 @@ def reference_system(system: FuzzySystem) -> FuzzySystem:
         )
         return Variable(variable.name, variable.range, terms)
 
-    return FuzzySystem(system.name, system.type, tuple(map(plain, system.inputs)), system.outputs, system.rules,
-                       system.and_method, system.or_method, system.implication, system.aggregation,
-                       system.defuzzification, system.points)  # fmt: skip
+    return dataclasses.replace(system, inputs=tuple(map(plain, system.inputs)))
 
 
 def test_every_corpus_file_has_a_case():
