@@ -16,7 +16,31 @@ PRESETS: dict[str, tuple[str, ...]] = {"paper": ("paper", "smds.json")}
 
 
 def load_fis(name_or_path: str | os.PathLike) -> FuzzySystem:
-    """A fuzzy system from a preset name (``paper``) or a ``.json`` / ``.fis`` file."""
+    """A fuzzy system from a preset name or a file.
+
+    Parameters
+    ----------
+    name_or_path : str or os.PathLike
+        A preset (``paper``: the paper's SMDS, Figures 7-9 and Table 5) or a path to an smds
+        ``.json`` or a MATLAB ``.fis`` file.
+
+    Returns
+    -------
+    FuzzySystem
+        The system, checked whole (ranges, terms, rules, methods).
+
+    Raises
+    ------
+    FisFormatError
+        An unknown preset or suffix, a missing file, or a file that is not a valid system
+        (the message names the file, section and key).
+
+    Examples
+    --------
+    >>> smds = load_fis("paper")
+    >>> round(float(smds.evaluate([[300.0, 400.0]])[0, 0]), 2)
+    57.31
+    """
     text = str(name_or_path)
     if text in PRESETS:
         return read_json(dataset_path(*PRESETS[text]))
@@ -31,8 +55,30 @@ def load_fis(name_or_path: str | os.PathLike) -> FuzzySystem:
 
 
 def save_fis(system: FuzzySystem, path: str | os.PathLike, protected: Iterable[Path] = ()) -> Path:
-    """Write a system as smds JSON or MATLAB .fis, chosen by the file's suffix, never over a
-    ``protected`` input."""
+    """Write a system as smds JSON or MATLAB ``.fis``, chosen by the file's suffix.
+
+    Parameters
+    ----------
+    system : FuzzySystem
+        The system to write.
+    path : str or os.PathLike
+        The target, ending in ``.json`` or ``.fis``; written whole or not at all (a temporary
+        beside it, renamed), never inside smds's own package or shipped data.
+    protected : iterable of Path, optional
+        Inputs of the same run that must not be overwritten.
+
+    Returns
+    -------
+    Path
+        The path written.
+
+    Raises
+    ------
+    FisFormatError
+        Another suffix.
+    OutputError
+        A target that cannot or may not be written.
+    """
     suffix = Path(path).suffix.lower()
     if suffix == ".json":
         return write_json(system, path, protected)

@@ -58,7 +58,20 @@ DEFUZZIFICATION: dict[str, tuple[str, ...]] = {
 
 @dataclass(frozen=True)
 class Term:
-    """A linguistic term: a named fuzzy set of one variable (MATLAB: a membership function)."""
+    """A linguistic term: a named fuzzy set of one variable (MATLAB: a membership function).
+
+    Parameters
+    ----------
+    name : str
+        The term's name, as rules in words use it.
+    shape : str
+        A MATLAB membership function (``trimf``, ``trapmf``, ``gaussmf``, ...; a Sugeno output
+        term ``constant`` or ``linear``).
+    params : tuple of float
+        Its parameters, in MATLAB's order.
+    label : str, optional
+        A longer name for figures and tables.
+    """
 
     name: str
     shape: str
@@ -72,7 +85,19 @@ class Term:
 
 @dataclass(frozen=True)
 class Variable:
-    """An input or output variable with its declared range and terms."""
+    """An input or output variable with its declared range and terms.
+
+    Parameters
+    ----------
+    name : str
+        The variable's name (the SMDS's are ``Ft_s``, ``Fn_s`` and ``Sm_s``).
+    range : tuple of float
+        (low, high), the declared universe of discourse.
+    terms : tuple of Term
+        Its terms, in the order rules index them (1-based).
+    unit : str, optional
+        The unit of its values (``gf``), for tables and figures.
+    """
 
     name: str
     range: tuple[float, float]
@@ -96,7 +121,19 @@ class Variable:
 
 @dataclass(frozen=True)
 class Rule:
-    """IF inputs THEN outputs: 1-based term indices, negative for NOT, 0 for don't care."""
+    """IF inputs THEN outputs: 1-based term indices, negative for NOT, 0 for don't care.
+
+    Parameters
+    ----------
+    antecedent : tuple of int
+        One index per input.
+    consequent : tuple of int
+        One index per output (0: the rule does not set that output).
+    weight : float, optional
+        In [0, 1]; scales the rule's firing strength.
+    connective : {"and", "or"}, optional
+        How the antecedent's literals combine.
+    """
 
     antecedent: tuple[int, ...]
     consequent: tuple[int, ...]
@@ -106,7 +143,30 @@ class Rule:
 
 @dataclass(frozen=True)
 class FuzzySystem:
-    """A Mamdani or Sugeno fuzzy inference system with MATLAB's methods and defaults."""
+    """A Mamdani or Sugeno fuzzy inference system with MATLAB's methods and defaults.
+
+    Parameters
+    ----------
+    name : str
+        The system's name.
+    type : {"mamdani", "sugeno"}
+        The inference type.
+    inputs, outputs : tuple of Variable
+        The variables, in the order rules index them.
+    rules : tuple of Rule
+        The rule base.
+    and_method, or_method, implication, aggregation, defuzzification : str, keyword-only
+        MATLAB's method names (defaults min, max, min, max, centroid; Sugeno: wtaver).
+    points : int, keyword-only
+        Samples of each Mamdani output range for defuzzification (MATLAB's 101).
+    description : str, keyword-only
+        Free text, kept in smds JSON.
+
+    Raises
+    ------
+    SystemDefinitionError
+        Every problem found, in one message (names, ranges, parameters, rule indices, methods).
+    """
 
     name: str
     type: SystemType
@@ -135,15 +195,30 @@ class FuzzySystem:
     def evaluate(
         self, inputs: np.ndarray | pd.DataFrame | Mapping, out_of_range: OutOfRangePolicy = "matlab"
     ) -> np.ndarray:
-        """Crisp outputs, shape (n, number of outputs), for inputs of shape (n, number of inputs).
+        """Crisp outputs of the system, as MATLAB's ``evalfis``.
 
-        A DataFrame's columns (or a dict's keys, a Series' entries) are matched to the inputs by
-        name, whatever their order; a missing or unknown name is an error naming it. A plain
-        array is taken in the order of ``inputs``.
+        Parameters
+        ----------
+        inputs : array_like, DataFrame or mapping
+            Shape (n, number of inputs), or one case of shape (number of inputs,). A plain
+            array is taken in the order of ``inputs``; a DataFrame's columns (a dict's keys, a
+            Series' entries) are matched to the inputs by name, whatever their order.
+        out_of_range : {"matlab", "clip", "nan", "error"}
+            An input outside its range: ``matlab`` evaluates it as it is (with a warning),
+            ``clip`` evaluates the range's nearest end, ``nan`` gives NaN outputs for the case,
+            ``error`` raises (see :mod:`smds_cli.fuzzy.input_checks`).
 
-        ``out_of_range`` says what to do with an input outside its range: ``matlab`` evaluates
-        it as it is (with a warning), ``clip`` evaluates the range's nearest end, ``nan`` gives
-        NaN outputs for the case, ``error`` raises (see :mod:`smds_cli.fuzzy.input_checks`).
+        Returns
+        -------
+        numpy.ndarray
+            Shape (n, number of outputs); where no rule fires, the middle of the output's
+            range (MATLAB's convention; :meth:`evaluate_detailed` flags those cases).
+
+        Raises
+        ------
+        InputDataError
+            Inputs that are not finite real numbers, of the wrong shape, or a missing, unknown
+            or repeated name.
         """
         return evaluate(self, inputs, keep_firing=False, out_of_range=out_of_range).outputs
 
