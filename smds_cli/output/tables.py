@@ -63,9 +63,10 @@ def display(value: object, decimals: int = 0) -> str:
     if isinstance(value, (int, np.integer)):
         return str(int(value))
     if isinstance(value, (float, np.floating)):
-        if not math.isfinite(value) or abs(value) >= LARGEST_PRINTED:  # no 309-digit cells, no int(inf)
-            return f"{float(value):.6g}"
-        rounded = float(round_half_away(value, 10.0**-decimals))
+        number = float(value)
+        if not math.isfinite(number) or abs(number) >= LARGEST_PRINTED:  # no 309-digit cells, no int(inf)
+            return f"{number:.6g}"
+        rounded = float(round_half_away(number, 10.0**-decimals))
         return f"{rounded:.{decimals}f}" if decimals else str(int(rounded))
     return str(value)
 

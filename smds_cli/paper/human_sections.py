@@ -121,6 +121,7 @@ def design(report: Report, out: Path, human: pd.DataFrame, paper: FuzzySystem) -
         report.figures[f"{name}_mean_abs_error_gf"] = method.fit["mean_abs_error_gf"]
         report.figures[f"{name}_loo_mean_abs_error_gf"] = method.cross_validation["mean_abs_error_gf"]
         report.figures[f"{name}_smoothing"] = method.smoothing
+    assert built.paper_fit is not None  # built with the paper's SMDS as the reference
     report.figures["paper_smds_mean_abs_error_on_design_points_gf"] = built.paper_fit["mean_abs_error_gf"]
     for row in built.monotonicity.itertuples(index=False):
         report.figures[f"monotone_falls_{row.system.replace(' ', '_').replace(chr(39), '')}"] = int(row.falls)

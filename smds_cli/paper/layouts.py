@@ -260,7 +260,7 @@ def design_layouts(design: Design) -> Layouts:
         ("Output surface on a 61 x 61 grid: falls as Ft_s or Fn_s grows", _monotonicity_layout(design)),
         (RESOLUTION_TITLE, _resolution_layout(design)),
     ]
-    if design.spread is not None:
+    if design.spread is not None and design.spread_title is not None:  # a spread always has its title
         layouts.append(
             (
                 design.spread_title,

@@ -36,7 +36,7 @@ _EXPLANATIONS = [
     ("Table 9", 900, 0.75, "Table 9's SMDS rows repeat Tables 7 and 8: the Table 7 cell at 900 gf / 0.75."),
     ("Table 9 Sm%", 300, 0.75, "Table 9's SMDS rows repeat Table 8: the rounded-Sm cell at 300 gf / 0.75."),
 ]
-KNOWN = {(table, float(weight), float(cof)): text for table, weight, cof, text in _EXPLANATIONS}
+KNOWN: dict[tuple, str] = {(table, float(weight), float(cof)): text for table, weight, cof, text in _EXPLANATIONS}
 
 
 @dataclass(kw_only=True)
@@ -55,8 +55,8 @@ class Report:
 def agree(
     report: Report,
     table: str,
-    computed: np.ndarray,
-    published: np.ndarray,
+    computed: np.ndarray | list[float],
+    published: np.ndarray | list[float],
     keys: list[tuple],
     tolerance: float = 0.0,
     note: str = "",
