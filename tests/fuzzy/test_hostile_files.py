@@ -8,6 +8,7 @@ runs under a 5 s alarm, so a hang fails the test instead of stalling the suite.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import random
 import signal
 import warnings
@@ -110,18 +111,19 @@ CASES = {
 
 @contextlib.contextmanager
 def time_budget(seconds: int):
-    """Fail, rather than hang, past ``seconds``."""
+    """Fail, rather than hang, past ``seconds`` of this process's CPU time (not wall time: a
+    loaded machine must not fail a linear reader, only a quadratic one or a hang may)."""
 
     def expire(signum, frame):
-        raise TimeoutError(f"over the {seconds} s budget")
+        raise TimeoutError(f"over the {seconds} s CPU budget")
 
-    previous = signal.signal(signal.SIGALRM, expire)
-    signal.alarm(seconds)
+    previous = signal.signal(signal.SIGPROF, expire)
+    signal.setitimer(signal.ITIMER_PROF, seconds)
     try:
         yield
     finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, previous)
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, previous)
 
 
 def random_rows(system: FuzzySystem, n: int, seed: int = 1) -> np.ndarray:
@@ -141,9 +143,7 @@ def reference_system(system: FuzzySystem) -> FuzzySystem:
         )
         return Variable(variable.name, variable.range, terms)
 
-    return FuzzySystem(system.name, system.type, tuple(map(plain, system.inputs)), system.outputs, system.rules,
-                       system.and_method, system.or_method, system.implication, system.aggregation,
-                       system.defuzzification, system.points)  # fmt: skip
+    return dataclasses.replace(system, inputs=tuple(map(plain, system.inputs)))
 
 
 def test_every_corpus_file_has_a_case():
