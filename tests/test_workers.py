@@ -6,8 +6,10 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import sys
 import threading
 import time
+from pathlib import Path
 
 import pytest
 
@@ -26,8 +28,13 @@ def _fail_on_three(batch: int) -> int:
     return batch
 
 
+MARKS: list[Path] = []  # the folder where _slow marks each batch it finishes (forked workers inherit it)
+
+
 def _slow(batch: int) -> int:
     time.sleep(0.5)
+    if MARKS:
+        (MARKS[0] / str(batch)).touch()
     return batch
 
 
@@ -53,15 +60,17 @@ def test_an_error_in_a_worker_reaches_the_caller_and_no_worker_is_left():
 
 
 @needs_fork
-def test_ctrl_c_while_waiting_stops_the_workers_and_is_raised_once():
+def test_ctrl_c_while_waiting_stops_the_workers_and_is_raised_once(tmp_path, monkeypatch):
+    monkeypatch.setattr(sys.modules[__name__], "MARKS", [tmp_path])
     timer = threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT))
     previous = signal.getsignal(signal.SIGINT)
     timer.start()
-    started = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
         list(map_in_order(_slow, range(20), jobs=2))
     timer.join()
-    assert time.monotonic() - started < 4  # 20 batches of 0.5 s on 2 workers would take 5 s
+    # Counted, not timed (a loaded machine must not fail it): 20 batches of 0.5 s sleep on 2
+    # workers need 5 s; stopped 0.2 s in, the workers finished at most a few of them.
+    assert len(list(tmp_path.iterdir())) < 20
     assert multiprocessing.active_children() == []
     assert signal.getsignal(signal.SIGINT) is previous  # the handler is given back
 
