@@ -113,7 +113,8 @@ def judge_hold(row: Mapping, substeps: int = 1, margin: Callable | None = None) 
                 command = min(command * math.exp(gain * step_ms * MS), row["grip_limit_gf"])
                 added = command - fed if follows else added
             elif follows:
-                fed = _followed(row, m * MS, grip, state["sliding"], draws[m // step_ms], margin, floor)
+                assert margin is not None  # checked above for a follower
+                fed = _followed(row, m * MS, grip, bool(state["sliding"]), draws[m // step_ms], margin, floor)
                 command = min(fed + added, row["grip_limit_gf"])
         for part in range(substeps):
             moved = min(abs(command - grip), row["grip_rate_gfs"] * MS * part / substeps)

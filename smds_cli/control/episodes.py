@@ -74,7 +74,15 @@ class Episodes:
         return peak_acceleration_g(self.move_distance_m, self.move_duration_s)
 
 
-DRAWN = ("weight_gf", "cof", "kinetic_ratio", "move_distance_m", "move_duration_s", "bump_gf", "bump_time_s")
+DRAWN: tuple[str, ...] = (
+    "weight_gf",
+    "cof",
+    "kinetic_ratio",
+    "move_distance_m",
+    "move_duration_s",
+    "bump_gf",
+    "bump_time_s",
+)
 DRAWN += ("bump_duration_s", "friction_loss_fraction", "friction_loss_time_s", "slip_latency_s")
 
 

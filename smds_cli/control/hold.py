@@ -179,6 +179,7 @@ def run_hold(
         servo = state.servo & reading_ago(state.history, state.lag_ms)
         follower = state.policy >= 0
         if follower.any():
+            assert grid.readings is not None  # drawn whenever a controller follows the load
             draws = grid.readings[origin[live[follower]], step]
             follow_load(
                 state, episodes, scenario, np.flatnonzero(follower), draws, servo, plan.policies, step * step_ms

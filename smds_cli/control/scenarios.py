@@ -13,7 +13,7 @@ import math
 import os
 from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import Literal, get_args
+from typing import Any, Literal, get_args
 
 import numpy as np
 import pandas as pd
@@ -189,12 +189,14 @@ def _checked(key: str, value: object, source: str) -> object:
         if not isinstance(value, str):
             raise InputDataError(f"{where}: expected text, but got {shown(value)}")
         return value
+    parsed: Distribution | float
+    ends: tuple[float, ...]
     if key in RANDOM_KEYS:
-        parsed = parse_distribution(value, where)
-        ends = (parsed.low, parsed.high)
+        distribution = parse_distribution(value, where)
+        parsed, ends = distribution, (distribution.low, distribution.high)
     else:
-        parsed = _number(value, where)
-        ends = (parsed,)
+        number = _number(value, where)
+        parsed, ends = number, (number,)
     for end in ends:
         if not _within(end, key):
             raise InputDataError(f"{where}: expected {LIMITS[key][4]}, but got {end:g}")
@@ -230,7 +232,7 @@ def scenario_from_dict(data: object, source: str = "scenario", base: Scenario | 
     unknown = [key for key in data if key not in known]
     if unknown:
         raise InputDataError(f"{source}: unknown key {shown(unknown[0])} (expected some of {', '.join(known)})")
-    values = {key: _checked(key, value, source) for key, value in data.items()}
+    values: dict[str, Any] = {key: _checked(key, value, source) for key, value in data.items()}
     if base is None:
         missing = [key for key in known if key not in values]
         if missing:

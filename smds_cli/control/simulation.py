@@ -116,7 +116,7 @@ def hold_plan(controller: Controller, lift: Liftoff, scenario: Scenario) -> Hold
     servo = None if isinstance(controller, Oracle) else controller.servo
     gain = None if servo is None else servo.gain_per_s
     sensed = isinstance(controller, Reactive)
-    policy = controller.policy if follows_load(controller) else None
+    policy = controller.policy if isinstance(controller, MarginController) and controller.follows_load else None
     return HoldPlan.of(lift.liftoff_grip_gf[up], lift.command_gf[up], gain, sensed, scenario.grip_rate_gfs,
                        lift.cof_estimate[up], policy)  # fmt: skip
 
