@@ -18,16 +18,22 @@ from smds_cli.cli.console import (
     emit,
     progress_bar,
 )
-from smds_cli.errors import InputDataError
+from smds_cli.errors import InputDataError, SmdsError
 from smds_cli.files import check_output_folder
+from smds_cli.output.tables import grid
 from smds_cli.paper.layouts import analysis_layouts
-from smds_cli.trials import optimum
+from smds_cli.trials import defaults, optimum
 from smds_cli.trials.analysis import Analysis, AnalysisOptions, analyse_trial_set, write_analysis
 from smds_cli.trials.synth import SynthSettings, synthesize
 from smds_cli.trials.traces import TraceShape
+from smds_cli.trials.units import ForceUnit, in_unit
 
 ShapeChoice = choices("ShapeChoice", TraceShape)
+UnitChoice = choices("UnitChoice", ForceUnit)
 SHOWN = 20  # rejected trials listed one by one on stderr
+FLAGS = {"baseline_s": "--baseline-s", "hold_s": "--hold-s", "limit_gf": "--limit-gf", "grip": "--grip"}
+FLAGS |= {"weight_tolerance": "--weight-tolerance", "bootstrap": "--bootstrap", "lowest": "--lowest"}
+FLAGS |= {"resolution_gf": "--resolution-gf", "weight_source": "--weight-source", "seed": "--seed"}
 
 
 HoldOption = Annotated[
@@ -54,6 +60,34 @@ def _report(result: Analysis, out: Path | None) -> None:
         consoles.err.print(f"warning: {row.trials} trial(s), first {row.first}: {row.example}{where}", markup=False)
     for note in result.notes:
         consoles.err.print(f"note: {note}", markup=False)
+
+
+def _newton_layouts(result: Analysis) -> list:
+    """Tables 3 and 4 and the trial counts with every force in N: the weights across and the
+    optima of Table 3 (Sm% has no unit)."""
+    layouts = analysis_layouts(result)
+    table = result.optimum.copy()
+    table["sm_gf"] = in_unit(table[["sm_gf"]], "N")["sm_N"]
+    shown = grid(table, "sm_gf", status="status")
+    table3 = shown.rename(columns=lambda c: _weight_in_newtons(c))
+    table4 = layouts[1][1].rename(columns=lambda c: _weight_in_newtons(c))
+    return [("Optimum safety margins Sm (N) (Table 3)", table3), (layouts[1][0], table4), *layouts[2:]]
+
+
+def _weight_in_newtons(column: str) -> str:
+    """A weight's column heading ("300 gf") in newtons ("2.942 N")."""
+    if not column.endswith(" gf"):
+        return column
+    return f"{float(column[:-3]) / 101.9716:.4g} N"
+
+
+def _option_error(error: SmdsError) -> InputDataError:
+    """A library setting's name in an error turned into the command's flag."""
+    text = str(error)
+    for name, flag in FLAGS.items():
+        if text.startswith(name + " "):
+            return InputDataError(flag + text[len(name) :])
+    return InputDataError(text)
 
 
 EstimatorChoice = choices("EstimatorChoice", optimum.Estimator)
@@ -98,23 +132,34 @@ OlPolicyOption = Annotated[
 ]
 
 
+DEFAULT_GRIP, DEFAULT_WEIGHT_SOURCE = GripChoice(defaults.GRIP), WeightSource(defaults.WEIGHT_SOURCE)
+DEFAULT_OL_POLICY, DEFAULT_ESTIMATOR = OlPolicy(defaults.OL_POLICY), EstimatorChoice(defaults.ESTIMATOR)
+RigOption = Annotated[
+    Path | None,
+    typer.Option(help="The logs' rig description (default: the set's rig.json, else the paper's base-cell layout)."),
+]
+UnitsOption = Annotated[UnitChoice, typer.Option("--units", help="Forces in every output: gf (the paper's) or N.")]
+
+
 @handle_errors
 def analyze(
     trial_set: TrialSetArgument,
     out: AnalysisOutOption = Path("reports/analysis"),
-    baseline_s: BaselineOption = 0.2,
-    hold_s: HoldOption = 0.2,
-    weight_tolerance: ToleranceOption = 0.10,
+    rig: RigOption = None,
+    baseline_s: BaselineOption = defaults.BASELINE_S,
+    hold_s: HoldOption = defaults.HOLD_S,
+    weight_tolerance: ToleranceOption = defaults.WEIGHT_TOLERANCE,
     keep_implausible: KeepOption = False,
-    grip: GripOption = GripChoice.mean,
-    weight_source: WeightSourceOption = WeightSource.nominal,
-    limit_gf: LimitOption = 3100.0,
-    resolution_gf: ResolutionOption = 1.0,
-    lowest: LowestOption = 14,
-    ol_policy: OlPolicyOption = OlPolicy.any,
-    estimator: EstimatorOption = EstimatorChoice.lowest14,
+    grip: GripOption = DEFAULT_GRIP,
+    weight_source: WeightSourceOption = DEFAULT_WEIGHT_SOURCE,
+    limit_gf: LimitOption = defaults.LIMIT_GF,
+    resolution_gf: ResolutionOption = defaults.RESOLUTION_GF,
+    lowest: LowestOption = defaults.LOWEST,
+    ol_policy: OlPolicyOption = DEFAULT_OL_POLICY,
+    estimator: EstimatorOption = DEFAULT_ESTIMATOR,
     bootstrap: BootstrapOption = 0,
     seed: SeedOption = 0,
+    units: UnitsOption = UnitChoice.gf,
     strict: Annotated[
         bool, typer.Option("--strict", help="Exit with an error, writing nothing, if any trial is rejected.")
     ] = False,
@@ -124,31 +169,25 @@ def analyze(
 
     Example: smds analyze datasets/demo --out reports/analysis
     """
-    options = AnalysisOptions(
-        baseline_s=baseline_s,
-        hold_s=hold_s,
-        weight_tolerance=weight_tolerance,
-        keep_implausible=keep_implausible,
-        grip=grip.value,
-        weight_source=weight_source.value,
-        limit_gf=limit_gf,
-        resolution_gf=resolution_gf,
-        lowest=lowest,
-        ol_policy=ol_policy.value,
-        estimator=estimator.value,
-        bootstrap=bootstrap,
-        seed=seed,
-    )
+    try:
+        options = AnalysisOptions(baseline_s=baseline_s, hold_s=hold_s, weight_tolerance=weight_tolerance,
+                                  keep_implausible=keep_implausible, grip=grip.value, weight_source=weight_source.value,
+                                  limit_gf=limit_gf, resolution_gf=resolution_gf, lowest=lowest,
+                                  ol_policy=ol_policy.value, estimator=estimator.value, bootstrap=bootstrap,
+                                  seed=seed)  # fmt: skip
+    except SmdsError as error:
+        raise _option_error(error) from None
     check_output_folder(out, [trial_set])  # before reading a log, not after
     with progress_bar("reading logs") as update:
-        result = analyse_trial_set(trial_set, options, update)
+        result = analyse_trial_set(trial_set, options, update, rig=rig)
     if strict and not result.rejected.empty:  # before writing: --strict leaves no output behind
         _report(result, None)
         raise InputDataError(f"{len(result.rejected)} trial(s) rejected and --strict given; nothing written")
-    for path in write_analysis(result, out, trial_set):
+    for path in write_analysis(result, out, trial_set, units.value):
         consoles.err.print(f"wrote {path}", markup=False)
     _report(result, out)
-    emit(result.optimum, analysis_layouts(result), fmt, None)
+    layouts = analysis_layouts(result) if units.value == "gf" else _newton_layouts(result)
+    emit(in_unit(result.optimum, units.value), layouts, fmt, None)
 
 
 @handle_errors
@@ -158,7 +197,7 @@ def synth(
     rate_hz: Annotated[float, typer.Option(help="Sampling rate of the logs.")] = 1000.0,
     noise_gf: Annotated[float, typer.Option(help="Standard deviation of the sensor noise on every channel.")] = 0.5,
     max_offset_gf: Annotated[float, typer.Option(help="Per-channel offsets are drawn from +- this.")] = 10.0,
-    limit_gf: Annotated[float, typer.Option(help="Grip cells saturate at this reading.")] = 3100.0,
+    limit_gf: Annotated[float, typer.Option(help="Grip cells saturate at this reading.")] = defaults.LIMIT_GF,
     shape: Annotated[
         ShapeChoice, typer.Option(help="bell: bell-shaped force rates, as people's; ramp: straight lines.")
     ] = ShapeChoice.bell,

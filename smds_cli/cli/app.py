@@ -42,10 +42,13 @@ class Command(TyperCommand):
     ``{TRIAL_SET}``), as man pages and other tools do."""
 
     def collect_usage_pieces(self, ctx) -> list[str]:
-        return [
-            piece[1:-1] if piece.startswith("{") and piece.endswith("}") else piece
-            for piece in super().collect_usage_pieces(ctx)
-        ]
+        return [_plain(piece) for piece in super().collect_usage_pieces(ctx)]
+
+
+def _plain(piece: str) -> str:
+    """A usage piece without typer's braces: ``{TRIAL_SET}`` as ``TRIAL_SET``, ``{FILES}...`` as ``FILES...``."""
+    stem, dots = (piece[:-3], "...") if piece.endswith("...") else (piece, "")
+    return stem[1:-1] + dots if stem.startswith("{") and stem.endswith("}") else piece
 
 
 FisOption = Annotated[str, typer.Option("--fis", help="Fuzzy system: a preset name (paper) or a .json/.fis file.")]

@@ -19,7 +19,9 @@ from smds_cli.trials.bootstrap import interval_note
 from smds_cli.trials.logs import read_log
 from smds_cli.trials.manifest import BAD_ROW_STATUS, MANIFEST_COLUMNS, read_manifest
 from smds_cli.trials.optimum import point_optima, subject_figures
+from smds_cli.trials.rig import PAPER_RIG, Rig, trial_set_rig
 from smds_cli.trials.trial import RESULT_COLUMNS, AnalysisOptions, GripChoice, WeightSource, analyse_log
+from smds_cli.trials.units import ForceUnit, in_unit
 from smds_cli.user_tables import first_line
 from smds_cli.workers import default_workers, map_in_order
 
@@ -44,6 +46,7 @@ class Analysis:
     optimum: pd.DataFrame
     subjects: pd.DataFrame
     options: AnalysisOptions = field(default_factory=AnalysisOptions)
+    rig: Rig = PAPER_RIG
 
     @property
     def rejected(self) -> pd.DataFrame:
@@ -72,12 +75,13 @@ class Analysis:
 FAILED_STATUS = "failed"  # the analysis itself failed on one log: a bug, kept as that trial's rejection
 
 
-def _trial_row(folder: Path, row: dict, options: AnalysisOptions) -> dict:
+def _trial_row(folder: Path, row: dict, options: AnalysisOptions, rig: Rig) -> dict:
     """One trial's results. Its log, whatever is in it, can only cost this trial: a rejection
     keeps its status and reason, and any other failure (a defect of smds on a log nobody foresaw)
     becomes the status ``failed`` with what went wrong, never the end of the run."""
     try:
-        return analyse_log(read_log(folder / row["file"]), row["weight_gf"], row["cof"], options)
+        log = read_log(folder / row["file"], rig)
+        return analyse_log(log, row["weight_gf"], row["cof"], options, rig.liftoff)
     except TrialRejected as rejected:
         return {"status": rejected.status, "reason": rejected.reason, "warnings": ""}
     except Exception as error:  # kept as the trial's reason, never swallowed
@@ -89,20 +93,27 @@ def _trial_row(folder: Path, row: dict, options: AnalysisOptions) -> dict:
         }
 
 
-def _trial_batch(batch: tuple[Path, list[dict], AnalysisOptions]) -> list[dict]:
+def _trial_batch(batch: tuple[Path, list[dict], AnalysisOptions, Rig]) -> list[dict]:
     return _trial_rows(*batch)
 
 
-def _trial_rows(folder: Path, rows: list[dict], options: AnalysisOptions) -> list[dict]:
-    return [_trial_row(folder, row, options) for row in rows]
+def _trial_rows(folder: Path, rows: list[dict], options: AnalysisOptions, rig: Rig) -> list[dict]:
+    return [_trial_row(folder, row, options, rig) for row in rows]
 
 
 def _analyse_rows(
-    folder: Path, rows: list[dict], options: AnalysisOptions, jobs: int, progress: Callable[[int, int], None] | None
+    folder: Path,
+    rows: list[dict],
+    options: AnalysisOptions,
+    rig: Rig,
+    jobs: int,
+    progress: Callable[[int, int], None] | None,
 ) -> list[dict]:
     """Every trial's result, in manifest order; with ``jobs`` > 1 in forked worker processes,
     each reading and analysing its own batch of logs (the work is independent per trial)."""
-    batches = [(folder, rows[start : start + PARALLEL_BATCH], options) for start in range(0, len(rows), PARALLEL_BATCH)]
+    batches = [
+        (folder, rows[start : start + PARALLEL_BATCH], options, rig) for start in range(0, len(rows), PARALLEL_BATCH)
+    ]
     results: list[dict] = []
     for batch in map_in_order(_trial_batch, batches, jobs):
         results += batch
@@ -141,19 +152,22 @@ def analyse_trial_set(
     options: AnalysisOptions = DEFAULT_OPTIONS,
     progress: Callable[[int, int], None] | None = None,
     jobs: int | None = None,
+    rig: str | Path | Rig | None = None,
 ) -> Analysis:
     """Analyse every trial of a trial set; rejected trials keep their row with status and reason.
 
-    ``jobs`` worker processes share the logs (default: :func:`default_jobs`); the result does
-    not depend on how many.
+    ``rig``: the logs' channels (:mod:`smds_cli.trials.rig`; default the set's ``rig.json``, or
+    the paper's base-cell layout without one). ``jobs`` worker processes share the logs
+    (default: :func:`default_jobs`); the result does not depend on how many.
     """
     folder = Path(folder)
     read = read_manifest(folder)
+    rig = trial_set_rig(folder, rig)
     manifest = _renamed_clashes(read.table, read.path)
     rows = manifest.to_dict(orient="records")
     usable = [k for k in range(len(rows)) if k not in read.problems]
     jobs = default_jobs(len(usable)) if jobs is None else jobs
-    analysed = dict(zip(usable, _analyse_rows(folder, [rows[k] for k in usable], options, jobs, progress)))
+    analysed = dict(zip(usable, _analyse_rows(folder, [rows[k] for k in usable], options, rig, jobs, progress)))
     bad_row = {k: {"status": BAD_ROW_STATUS, "reason": reason, "warnings": ""} for k, reason in read.problems.items()}
     results = [analysed.get(k) or bad_row[k] for k in range(len(rows))]
     computed = pd.DataFrame(results, index=manifest.index).reindex(columns=RESULT_COLUMNS)
@@ -166,15 +180,21 @@ def analyse_trial_set(
     if not trials["status"].isin(USABLE).any():
         raise TrialSetError(f"{folder}: no trial could be analysed (first reason: {trials['reason'].iloc[0]})")
     used = margins_in_use(trials, options)
-    return Analysis(trials, point_optima(used, options), subject_figures(used), options)
+    return Analysis(
+        trials=trials, optimum=point_optima(used, options), subjects=subject_figures(used), options=options, rig=rig
+    )
 
 
-def write_analysis(analysis: Analysis, out_dir: str | Path, trial_set: str | Path | None = None) -> list[Path]:
+def write_analysis(
+    analysis: Analysis, out_dir: str | Path, trial_set: str | Path | None = None, unit: ForceUnit = "gf"
+) -> list[Path]:
     """Write trials.csv, optimum.csv and subjects.csv into ``out_dir`` together (an interrupted
-    run leaves the old three or the new three). ``out_dir`` may not be the ``trial_set``
-    folder, whose trials.csv would be overwritten, nor would any of its files be."""
+    run leaves the old three or the new three), forces in ``unit`` (gf, or N: columns ``_N``).
+    ``out_dir`` may not be the ``trial_set`` folder, whose trials.csv would be overwritten, nor
+    would any of its files be."""
     out_dir = Path(out_dir)
     tables = {"trials.csv": analysis.trials, "optimum.csv": analysis.optimum, "subjects.csv": analysis.subjects}
+    tables = {name: in_unit(table, unit) for name, table in tables.items()}
     with output_folder(out_dir, [] if trial_set is None else [Path(trial_set)]) as staging:
         for name, table in tables.items():
             write_csv_atomic(staging / name, table)

@@ -39,24 +39,32 @@ def median(values: np.ndarray):
     return float(middle) if values.ndim == 1 else middle
 
 
-def noise_sd_gf(values: np.ndarray):
+def noise_sd_gf(values: np.ndarray, floor=NOISE_FLOOR_GF):
     """Sensor noise (a standard deviation) of a stretch of samples, robust to spikes and drift;
     for a 2-D array, of each row.
 
     The scaled median absolute first difference, divided by sqrt(2) because a difference of
-    two independent samples has twice the variance; at least :data:`NOISE_FLOOR_GF`.
+    two independent samples has twice the variance; at least ``floor`` (:data:`NOISE_FLOOR_GF`
+    for forces in gf; a channel in other units gives its own, per row for a 2-D array).
     """
     values = np.asarray(values, dtype=float)
     if values.shape[-1] < 3:
-        return NOISE_FLOOR_GF if values.ndim == 1 else np.full(values.shape[0], NOISE_FLOOR_GF)
-    noise = np.maximum(MAD_TO_SD * median(np.abs(np.diff(values, axis=-1))) / np.sqrt(2.0), NOISE_FLOOR_GF)
+        return (
+            float(floor)
+            if values.ndim == 1
+            else np.broadcast_to(np.asarray(floor, dtype=float), values.shape[:1]).copy()
+        )
+    noise = np.maximum(MAD_TO_SD * median(np.abs(np.diff(values, axis=-1))) / np.sqrt(2.0), floor)
     return float(noise) if values.ndim == 1 else noise
 
 
-def is_quiet(values: np.ndarray, noise_gf=None):
+QUIET_FLOOR_GF = 10.0  # a force's baseline may span this much (drift, a brushed cell) whatever its noise
+
+
+def is_quiet(values: np.ndarray, noise_gf=None, floor=QUIET_FLOOR_GF):
     """Whether a baseline stretch is flat: its range is within twelve times its noise
-    (Gaussian noise alone spans about six) or 10 gf, whichever is larger; for a 2-D array, of
-    each row."""
+    (Gaussian noise alone spans about six) or ``floor`` (10 gf for a force), whichever is
+    larger; for a 2-D array, of each row (``floor`` per row, too)."""
     noise = noise_sd_gf(values) if noise_gf is None else noise_gf
-    quiet = np.ptp(values, axis=-1) <= np.maximum(12.0 * np.asarray(noise), 10.0)
+    quiet = np.ptp(values, axis=-1) <= np.maximum(12.0 * np.asarray(noise), floor)
     return bool(quiet) if values.ndim == 1 else quiet

@@ -26,15 +26,15 @@ def running_median5(values: np.ndarray) -> np.ndarray:
     return np.maximum(np.minimum(e, low), np.minimum(np.maximum(e, low), high))
 
 
-def despiked(values: np.ndarray, noise_gf) -> tuple[np.ndarray, np.ndarray | int]:
+def despiked(values: np.ndarray, noise_gf, floor=SPIKE_MIN_GF) -> tuple[np.ndarray, np.ndarray | int]:
     """The samples with spikes and dropouts (more than ``SPIKE_SD`` noise SDs, at least
-    ``SPIKE_MIN_GF``, from their running median) replaced by that median, and how many were;
-    rows of a 2-D array each with their own noise.
+    ``floor`` (``SPIKE_MIN_GF`` for forces), from their running median) replaced by that
+    median, and how many were; rows of a 2-D array each with their own noise (and floor).
 
     A sample that far from its running median is that far from three of its four neighbours,
     so from one next to it: without such a step anywhere, there is no spike to look for. The
     window repeats the first and last values, so those two samples are never spikes."""
-    limit = np.maximum(SPIKE_SD * np.asarray(noise_gf, dtype=float), SPIKE_MIN_GF)
+    limit = np.maximum(SPIKE_SD * np.asarray(noise_gf, dtype=float), floor)
     limit = limit[..., None] if values.ndim > 1 else limit
     if not (np.abs(np.diff(values, axis=-1)) > limit).any():
         return values, (np.zeros(values.shape[0], dtype=int) if values.ndim > 1 else 0)

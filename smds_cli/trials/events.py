@@ -1,7 +1,8 @@
 """The standard grip-lift events of one trial (Johansson & Westling 1984; the WAY-EEG-GAL event
 definitions, Luciw et al. 2014): contact of each digit, load-phase start, the preload and loading
-durations and the peak grip and load rates (the grip/load ratio at lift-off and the static hold
-are read in :mod:`smds_cli.trials.trial`).
+durations, the peak grip and load rates of the loading phase (from the load start to lift-off,
+the literature's measure) and the grip's peak rate in the preload (the grip/load ratio at
+lift-off and the static hold are read in :mod:`smds_cli.trials.trial`).
 
 Force rates are Savitzky-Golay derivatives over ``SG_WINDOW_S`` (31 samples at 500 Hz, as
 WAY-EEG-GAL): polynomial order 3 for onsets; peak rates are a local quadratic's slope fitted to
@@ -68,17 +69,18 @@ FINE_POWER_OFFSETS = (ONSET_POWERS[1] - ONSET_POWERS[0]) / 4.0 * np.arange(-2.0,
 MIN_SG_SAMPLES = 5
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Forces:
-    """What the events are read from: tared forces (gf) at a steady rate, the baseline's length
-    in samples, the lift-off (time and the index where the in-air plateau ends), how the grip
-    combines the digits, and the baseline noise of thumb, index and load (NaN: estimated here)."""
+    """What the events are read from: tared forces (gf) at a steady rate (the load the digits
+    carry None where the rig does not see it), the baseline's length in samples, the lift-off
+    (time and the index where the in-air plateau ends), how the grip combines the digits, and
+    the baseline noise of thumb, index and load (NaN: estimated here)."""
 
     time_s: np.ndarray
     thumb_gf: np.ndarray
     index_gf: np.ndarray
     grip_gf: np.ndarray
-    load_gf: np.ndarray
+    load_gf: np.ndarray | None
     baseline: int
     liftoff_s: float
     plateau_stop: int
@@ -100,6 +102,7 @@ TIMING_COLUMNS = [
     "peak_grip_rate_time_s",
     "peak_load_rate_gfs",
     "peak_load_rate_time_s",
+    "peak_preload_grip_rate_gfs",
 ]
 
 
@@ -355,8 +358,11 @@ def peak_rate(
 def timing_events(forces: Forces) -> dict[str, float]:
     """The TIMING_COLUMNS of one trial: each digit's contact and the load-phase start (steps
     1-3; a digit's reference is its peak up to the hold's end, the load's is lift-off), the
-    preload (first contact to load start) and loading (load start to lift-off) phases, and the
-    peak grip and load rates from first contact (load start) to lift-off, and when they occur."""
+    preload (first contact to load start) and loading (load start to lift-off) phases, the peak
+    grip and load rates of the loading phase (load start to lift-off) and when they occur, and
+    the grip's peak rate in the preload (first contact to load start). Without a load (a rig
+    that does not see it) the load's events are NaN and the grip's loading rate is read from
+    first contact."""
     rate_hz, time_s, baseline = forces.rate_hz, forces.time_s, forces.baseline
     liftoff = int(np.searchsorted(time_s, forces.liftoff_s))
     steady = is_steady(time_s)
@@ -365,7 +371,9 @@ def timing_events(forces: Forces) -> dict[str, float]:
         onset_s(time_s, digit, forces.plateau_stop, baseline, rate_hz, steady, noise)
         for digit, noise in ((forces.thumb_gf, thumb_noise), (forces.index_gf, index_noise))
     ]
-    load_start = onset_s(time_s, forces.load_gf, liftoff, baseline, rate_hz, steady, load_noise)
+    load_start = float("nan")
+    if forces.load_gf is not None:
+        load_start = onset_s(time_s, forces.load_gf, liftoff, baseline, rate_hz, steady, load_noise)
     found = [touch for touch in touches if np.isfinite(touch)]
     first_touch = min(found) if found else float("nan")
     events = {
@@ -375,7 +383,13 @@ def timing_events(forces: Forces) -> dict[str, float]:
         "preload_s": load_start - first_touch,
         "loading_s": forces.liftoff_s - load_start,
     }
-    for name, force, start in (("grip", forces.grip_gf, first_touch), ("load", forces.load_gf, load_start)):
-        rate, when = peak_rate(force, time_s, rate_hz, start, forces.liftoff_s)
-        events[f"peak_{name}_rate_gfs"], events[f"peak_{name}_rate_time_s"] = rate, when
+    loading_from = first_touch if forces.load_gf is None else load_start
+    rate, when = peak_rate(forces.grip_gf, time_s, rate_hz, loading_from, forces.liftoff_s)
+    events["peak_grip_rate_gfs"], events["peak_grip_rate_time_s"] = rate, when
+    rate, when = (np.nan, np.nan)
+    if forces.load_gf is not None:
+        rate, when = peak_rate(forces.load_gf, time_s, rate_hz, load_start, forces.liftoff_s)
+    events["peak_load_rate_gfs"], events["peak_load_rate_time_s"] = rate, when
+    preload_end = load_start if np.isfinite(load_start) else float("nan")
+    events["peak_preload_grip_rate_gfs"] = peak_rate(forces.grip_gf, time_s, rate_hz, first_touch, preload_end)[0]
     return events

@@ -1,6 +1,7 @@
 """The human optimum table: one row per measurement point (weight x CoF), as Tables 3-4.
 
-Columns ``weight_gf, cof, status, n_trials, n_used, sm_gf, sm_pct``; ``status`` is ``ok``,
+Columns ``weight_gf, cof, status, n_trials, n_used, sm_gf, sm_pct`` (or the forces in newtons,
+``weight_N``, ``sm_N``: :mod:`smds_cli.trials.units`); ``status`` is ``ok``,
 ``OL`` (over the load cells' limit, no margin) or ``insufficient``. Optional columns
 ``ci_low_gf, ci_high_gf`` hold a 95 % interval of each optimum (``smds analyze --bootstrap``).
 ``smds analyze`` writes this table and ``datasets/paper/human_optimum.csv`` holds the paper's.
@@ -15,6 +16,7 @@ import pandas as pd
 
 from smds_cli.errors import InputDataError
 from smds_cli.trials.margins import MAX_COF, MAX_WEIGHT_GF
+from smds_cli.trials.units import in_grams_force
 from smds_cli.user_tables import read_csv_table
 
 HUMAN_COLUMNS = ["weight_gf", "cof", "status", "n_trials", "n_used", "sm_gf", "sm_pct"]
@@ -79,7 +81,9 @@ def _check_row(record, row: int, source: str, intervals: bool) -> None:
 
 
 def validate_human_table(table: pd.DataFrame, source: str = "human table") -> pd.DataFrame:
-    """Check a human table and return it with numeric columns; errors name the row (header = 1)."""
+    """Check a human table and return it with numeric columns, forces in gf (a table written in
+    newtons, ``sm_N``, is converted); errors name the row (header = 1)."""
+    table = in_grams_force(table, source, InputDataError)
     missing = [c for c in HUMAN_COLUMNS if c not in table.columns]
     if missing:
         raise InputDataError(f"{source}: missing column(s) {', '.join(missing)} (expected {', '.join(HUMAN_COLUMNS)})")

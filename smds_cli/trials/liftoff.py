@@ -1,4 +1,4 @@
-"""Lift-off detection: the instant the object leaves the base cell, to better than one sample.
+"""Lift-off from a base cell: the instant the object leaves it, to better than one sample.
 
 While the fingers take up the load the base cell's reading falls from the object's weight (at
 rest) to its in-air level, where it stays while the object is held up; lift-off is the instant it
@@ -21,47 +21,31 @@ rates all pass), only that the fall is smooth over the last stretch before lift-
    that is no hold (``no_liftoff``), and so is a fall with fewer than ``MIN_FALL_SAMPLES``
    samples between the rest and in-air bands (the base jumped into the air between samples).
    Step 4 is repeated with this level and band.
+6. The crossing (:func:`~smds_cli.trials.crossing.crossing`): a local polynomial through the
+   samples just before it meets the in-air level; its window and degree follow the noise and the
+   fall's shape, and its standard error holds the fit's noise, the level's and the shape bias.
+7. The in-air level again, from the hold's samples after that crossing only (the band's first
+   samples can still be falling, which raises the median and puts the lift-off early), and the
+   crossing again.
 
 Every stretch of time (the baseline, the dwell, the hold, the fit's windows) is counted in
 seconds on the time column (:mod:`smds_cli.trials.sampling`), never in samples at a mean rate,
 so a log may change rate; gaps in it are judged by the trial (:mod:`smds_cli.trials.trial`).
-6. Local fit: a polynomial (degree 1 to 3) in time through the samples just before the crossing;
-   lift-off is where it meets the in-air level. Window and degree (:func:`_fit_choice`): a
-   quartic over the fall's last part (below ``PILOT_SHARE`` of the drop, at most ``MAX_FIT_S``)
-   estimates its derivatives d2-d4 (the part beyond ``SIGNIFICANT_SD`` of their noise, times
-   ``BIAS_SAFETY``); a fit of degree k through n samples spanning h errs at its end by
-   (k + 1) sigma / sqrt(n) from the noise plus what it cannot follow of the shape (for a line
-   |d2| h^2 / 12 + |d3| h^3 / 20 + |d4| h^4 / 60, a quadratic |d3| h^3 / 120 + |d4| h^4 / 210,
-   a cubic |d4| h^4 / 1680); the least predicted error wins, the lowest degree within
-   ``PARSIMONY`` of it. Then a fit ``CHECK_DEGREES`` higher through the same samples must agree
-   within ``CHECK_SD`` of their difference's noise, or the window shrinks (:func:`_checked_count`).
-   The window ends at the crossing, so the fit is repeated from each new crossing until it
-   settles (at most ``FIT_ROUNDS``).
-
 Why the window follows the noise: a quiet base needs only a few samples (so the shape of the
-load matters little); a noisy one averages over many, as far as the fall's shape allows. The
-error in time is the fit's error in gf over the fall rate at lift-off; ``Liftoff.time_error_s``
-is that estimate from the fit's own covariance.
-
-Error budget (measured on analytic traces, README "The lift-off detector and its precision"):
-without noise, lift-off within 0.02 ms at 500 Hz to 2 kHz for every shape family; with 0.5 gf of
-noise at 1 kHz, a median error of 0.12-0.18 ms and at most 1-3.6 ms. A channel read at lift-off
-(:func:`~smds_cli.trials.local_fit.value_at`) comes from a quadratic centred on the instant, so
-the grip force's error is its own fit's plus the timing error times its rate; as the grip rises
-1 / (2 mu) times faster than the load (eq. 3), slippery surfaces cost precision.
+load matters little); a noisy one averages over many, as far as the fall's shape allows.
 """
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from smds_cli.errors import TrialRejected
 from smds_cli.trials.baseline import MIN_BASELINE_SAMPLES, baseline_samples, median, noise_sd_gf
+from smds_cli.trials.crossing import approach_start, crossing
+from smds_cli.trials.defaults import BASELINE_S, HOLD_S
 from smds_cli.trials.despiking import despiked
-from smds_cli.trials.local_fit import polynomial_fit
 from smds_cli.trials.sampling import (
     TimeBase,
     covers,
@@ -79,173 +63,50 @@ BAND_SPREAD = 2.0
 DWELL_S = 0.01
 MIN_DWELL_SAMPLES = 3
 PLATEAU_SHARE = 0.9
-MIN_FIT_SAMPLES = 6
-MAX_FIT_S = 0.5
-PARSIMONY = 2.0
-SIGNIFICANT_SD = 2.0
-BIAS_SAFETY = 2.0
-CHECK_SD = 2.0
-CHECK_DEGREES = 2
-NEWTON_STEPS = 30
-PILOT_SHARE = 0.8
-FIT_ROUNDS = 4
 MIN_DROP_SD = 10.0
 MIN_DROP_GF = 5.0
 MIN_FALL_SAMPLES = 3
+MEDIAN_SE = float(np.sqrt(np.pi / 2.0))  # a median's standard error over a mean's, for Gaussian noise
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Liftoff:
-    """Where the object left the base: the time (and its estimated error), the samples of the
-    local fit, where the in-air plateau ends, the levels and the base's noise."""
+    """Where the object left its support: the ``source`` that told (``base``, ``position``,
+    ``acceleration`` or ``load``), the time and its standard error (and the shape-bias part of
+    it), the samples the lift-off was read from [fit_start, fit_stop), where the in-air plateau
+    ends, the in-air hold [hold_start, hold_stop), the weight as measured (NaN where nothing
+    measures it) with its standard error, the source channel's noise and spikes, and for a base
+    cell its rest level (the load the fingers carry is rest level minus base)."""
 
+    source: str
     time_s: float
     time_error_s: float
     fit_start: int
     fit_stop: int
     plateau_stop: int
-    rest_level_gf: float
-    air_level_gf: float
-    noise_gf: float
-    spikes: int
-    fit_duration_s: float
-    hold_start: int = 0  # the in-air hold the level is the median of: samples [hold_start, hold_stop)
-    hold_stop: int = 0
-
-    @property
-    def weight_measured_gf(self) -> float:
-        """The object's weight as the base cell saw it: rest level minus in-air level."""
-        return self.rest_level_gf - self.air_level_gf
-
-
-def _fitter(time_s: np.ndarray, base: np.ndarray):
-    """fit(start, stop, degree): :func:`polynomial_fit` through the samples [start, stop)
-    centred on the last, each fit made once (step 6 asks for some twice)."""
-    done: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray]] = {}
-
-    def fit(start: int, stop: int, degree: int) -> tuple[np.ndarray, np.ndarray]:
-        key = (start, stop, degree)
-        if key not in done:
-            done[key] = polynomial_fit(time_s[start:stop], base[start:stop], float(time_s[stop - 1]), degree)
-        return done[key]
-
-    return fit
+    hold_start: int
+    hold_stop: int
+    weight_measured_gf: float
+    weight_error_gf: float
+    noise: float
+    spikes: int = 0
+    fit_duration_s: float = 0.0
+    bias_error_s: float = 0.0
+    slope: float = float("nan")  # the source channel's rate at the crossing (its unit per s)
+    level_error: float = 0.0  # the standard error of the level it crossed (its unit)
+    rest_level_gf: float = float("nan")
+    air_level_gf: float = float("nan")
 
 
-def _crossing(coefficients: np.ndarray, level: float, near: float) -> tuple[float, float]:
-    """Where the fitted polynomial (in x, lowest coefficient first) meets ``level``: the root
-    Newton's method finds from ``near``, and the slope there (NaN, NaN if it does not converge)."""
-    c = [float(v) for v in coefficients]
-    c[0] -= level
-    root = near
-    for _ in range(NEWTON_STEPS):
-        value = slope = 0.0
-        for k in range(len(c) - 1, -1, -1):
-            slope = slope * root + value
-            value = value * root + c[k]
-        if slope == 0.0:
-            break
-        step = value / slope
-        root -= step
-        if abs(step) <= 1e-12 * (1.0 + abs(root)):
-            slope = sum(k * c[k] * root ** (k - 1) for k in range(1, len(c)))
-            return root, slope
-    return float("nan"), float("nan")
+def level_error(noise: float, samples: int) -> float:
+    """The standard error of a median of ``samples`` readings with Gaussian noise ``noise``."""
+    return float(MEDIAN_SE * noise / np.sqrt(max(samples, 1)))
 
 
-_WINDOW_STEPS = np.linspace(0.0, 1.0, 16)
-
-
-@functools.lru_cache(maxsize=4096)
-def _window_counts(longest: int) -> np.ndarray:
-    """Up to 16 window lengths from MIN_FIT_SAMPLES to ``longest``, evenly spaced in log (as
-    numpy.geomspace, which costs twice as much, except that an exact power such as 24 of
-    6 * 64^(1/3) is kept, not truncated to 23)."""
-    counts = (MIN_FIT_SAMPLES * (longest / MIN_FIT_SAMPLES) ** _WINDOW_STEPS + 1e-9).astype(int)
-    return counts[np.flatnonzero(np.diff(counts, prepend=-1))]  # counts never fall: drop repeats
-
-
-_DERIVATIVE_SCALE = np.array([2.0, 6.0, 24.0]) * BIAS_SAFETY  # coefficients to |d2|, |d3|, |d4|
-_H_POWERS = np.array([[2.0], [3.0], [4.0]])
-# End-point errors per unit derivative (columns d2, d3, d4) of a line, a quadratic and a cubic,
-# and each fit's noise factor squared (k sigma / sqrt(n)): see _fit_choice.
-_SHAPE_ERROR = np.array([[1 / 12, 1 / 20, 1 / 60], [0.0, 1 / 120, 1 / 210], [0.0, 0.0, 1 / 1680]])
-_NOISE_ERROR = np.array([[4.0], [9.0], [16.0]])
-
-
-def _fit_choice(fit, time_s, base, stop, air, drop, noise) -> tuple[int, int]:
-    """Step 6's window: the degree (1 to 3) and sample count whose predicted error is least.
-
-    A quartic over up to ``MAX_FIT_S`` before the crossing (below ``PILOT_SHARE`` of the drop)
-    estimates the fall's derivatives d2, d3, d4 there, each counted only as far as its square
-    exceeds ``SIGNIFICANT_SD`` squared times its variance (noise alone must not shorten a straight
-    fall's window), times ``BIAS_SAFETY``. A least-squares polynomial through n samples spanning
-    h = n dt (dt the mean step over that stretch) errs at its end by the noise, k sigma / sqrt(n)
-    (k = 2, 3, 4 for degrees 1, 2, 3), plus the shape it cannot follow: |d2| h^2 / 12 + |d3| h^3 / 20
-    + |d4| h^4 / 60 for a line, |d3| h^3 / 120 + |d4| h^4 / 210 for a quadratic, |d4| h^4 / 1680
-    for a cubic (the end-point errors of such fits to h^k, times k!). The lowest degree within
-    ``PARSIMONY`` of the least predicted error wins, at its best window.
-    """
-    start = int(np.searchsorted(time_s, time_s[stop - 1] - MAX_FIT_S, side="left"))
-    start += int(np.argmax(base[start:stop] <= air + PILOT_SHARE * drop))
-    counts = _window_counts(max(MIN_FIT_SAMPLES, stop - start))
-    if stop - start < 12:  # too few samples to estimate the shape: the shortest line
-        return 1, int(counts[0])
-    coefficients, covariance = fit(start, stop, 4)
-    squared = coefficients[2:5] ** 2 - (SIGNIFICANT_SD * noise) ** 2 * covariance.diagonal()[2:5]
-    derivatives = np.sqrt(np.maximum(squared, 0.0)) * _DERIVATIVE_SCALE  # |d2|, |d3|, |d4|
-    h = counts * (float(time_s[stop - 1] - time_s[start]) / (stop - 1 - start))
-    shape_error = _SHAPE_ERROR @ (derivatives[:, None] * h**_H_POWERS)
-    predicted = _NOISE_ERROR * (noise**2 / counts) + shape_error**2  # rows: degrees 1, 2, 3
-    least = predicted.min(axis=1)
-    degree = int(np.argmax(least <= PARSIMONY * least.min()))
-    return degree + 1, int(counts[np.argmin(predicted[degree])])
-
-
-def _crossing_fit(fit, time_s, stop, count, degree, air, guess):
-    """A fit through the ``count`` samples before ``stop`` and its crossing of the in-air level:
-    a lower degree, then a longer window, if this one never crosses it falling nearby (noise)."""
-    centre = float(time_s[stop - 1])
-    for longer in (count, 2 * count, 4 * count):
-        start = max(0, stop - longer)
-        reach = 2.0 * (centre - time_s[start]) + 1e-9
-        for order in range(degree, 0, -1):
-            coefficients, covariance = fit(start, stop, order)
-            root, slope = _crossing(coefficients, air, guess - centre)
-            if np.isfinite(root) and slope < 0 and abs(root) < reach:
-                return centre + root, start, covariance, slope
-    raise TrialRejected("no_liftoff", "the base does not fall steadily into its in-air level")
-
-
-def _checked_count(fit, stop, count, degree, noise) -> int:
-    """Shorten the window while a fit ``CHECK_DEGREES`` degrees higher (at most 5) through the
-    same samples ends more than ``CHECK_SD`` times their difference's noise away from it: the
-    chosen fit does not follow the fall's shape over so long a window."""
-    while count > MIN_FIT_SAMPLES:
-        ends = []
-        for order in (degree, min(degree + CHECK_DEGREES, 5)):
-            coefficients, covariance = fit(max(0, stop - count), stop, order)
-            ends.append((coefficients[0], covariance[0, 0]))
-        spread = noise * np.sqrt(max(ends[1][1] - ends[0][1], 0.0))
-        if abs(ends[1][0] - ends[0][0]) <= CHECK_SD * spread + 1e-12:
-            break
-        count = max(MIN_FIT_SAMPLES, int(count * 0.7))
-    return count
-
-
-def _local_fit(time_s, base, entry, air, drop, noise) -> tuple[float, float, int, int]:
-    """Step 6: the crossing time, its error, and the fit's samples [start, stop)."""
-    guess, fit = float(time_s[entry]), _fitter(time_s, base)
-    degree, count = _fit_choice(fit, time_s, base, max(entry, MIN_FIT_SAMPLES), air, drop, noise)
-    count = _checked_count(fit, max(entry, MIN_FIT_SAMPLES), count, degree, noise)
-    for _ in range(FIT_ROUNDS):
-        stop = max(int(np.searchsorted(time_s, guess, side="left")), count)
-        guess, start, covariance, slope = _crossing_fit(fit, time_s, stop, count, degree, air, guess)
-        if int(np.searchsorted(time_s, guess, side="left")) == stop:
-            break
-    basis = (guess - float(time_s[stop - 1])) ** np.arange(covariance.shape[0])
-    error_gf = noise * float(np.sqrt(max(basis @ covariance @ basis, 0.0)))
-    return guess, error_gf / abs(slope), start, stop
+def weight_error_gf(noise_gf: float, baseline: int, held: int) -> float:
+    """The standard error of a weight measured as the difference of two medians: the rest level
+    over ``baseline`` samples and the in-air level over ``held``."""
+    return float(np.hypot(level_error(noise_gf, baseline), level_error(noise_gf, held)))
 
 
 def _first_air_level(time_s: np.ndarray, base: np.ndarray, after: int, hold_s: float, timing: TimeBase) -> float:
@@ -331,16 +192,36 @@ def _baseline_problem(time_s: np.ndarray, after: int, baseline_s: float, hold_s:
     return f"the log lasts {duration:.3g} s: too short for a {baseline_s:g} s baseline and a {hold_s:g} s hold"
 
 
+def _hold_after(time_s, base, liftoff_s: float, hold: slice, hold_s: float, period_s: float, stops) -> slice:
+    """Step 7's hold: ``hold_s`` of samples from the first after the crossing (no fewer than
+    the first hold's end)."""
+    first = int(np.searchsorted(time_s, liftoff_s, side="right"))
+    try:
+        return slice(first, max(_held_samples(time_s, first, hold_s, period_s, stops), hold.stop))
+    except TrialRejected:
+        return slice(first, hold.stop)
+
+
+def _check_drop(rest: float, first_air: float, noise: float, hold_s: float) -> None:
+    """Step 3's test: the base fell well below its rest level, or there was no lift."""
+    if rest - first_air <= max(MIN_DROP_SD * noise, MIN_DROP_GF):
+        raise TrialRejected(
+            "no_liftoff",
+            f"the base never falls to an in-air level: it reads {rest:.1f} gf at rest and never "
+            f"below {first_air:.1f} gf for {hold_s:g} s",
+        )
+
+
 def detect_liftoff(
     time_s: np.ndarray,
     base_gf: np.ndarray,
-    baseline_s: float = 0.2,
-    hold_s: float = 0.2,
+    baseline_s: float = BASELINE_S,
+    hold_s: float = HOLD_S,
     despiked_already: bool = False,
     noise_gf: float | None = None,
     timing: TimeBase | None = None,
 ) -> Liftoff:
-    """Find the lift-off (steps 1-6 of the module's docstring); raises TrialRejected if none.
+    """Find the lift-off (steps 1-7 of the module's docstring); raises TrialRejected if none.
     ``despiked_already``: step 2 was done by the caller (who then counts the spikes);
     ``noise_gf``, ``timing``: the baseline's noise and the time column's :class:`TimeBase`, if
     the caller has them already. Times must increase."""
@@ -352,20 +233,38 @@ def detect_liftoff(
     noise = noise_sd_gf(base_gf[:after]) if noise_gf is None else noise_gf
     base, spikes = (base_gf, 0) if despiked_already else despiked(base_gf, noise)
     timing = time_base(time_s) if timing is None else timing
-    period = timing.period_s
     stops = dwell_stops(time_s, timing, DWELL_S, MIN_DWELL_SAMPLES)
     first_air = _first_air_level(time_s, base, after, hold_s, timing)
-    if rest - first_air <= max(MIN_DROP_SD * noise, MIN_DROP_GF):
-        raise TrialRejected(
-            "no_liftoff",
-            f"the base never falls to an in-air level: it reads {rest:.1f} gf at rest and never "
-            f"below {first_air:.1f} gf for {hold_s:g} s",
-        )
-    entry, air, band, hold = _plateau(time_s, base, first_air, noise, stops, after, hold_s, period)
+    _check_drop(rest, first_air, noise, hold_s)
+    entry, air, band, hold = _plateau(time_s, base, first_air, noise, stops, after, hold_s, timing.period_s)
     _check_fall_sampled(time_s, base, entry, rest, air, band)
     left = first_run(base > air + band, stops, entry)
-    plateau_stop = left if left > 0 else base.size
     noise = band / BAND_SD
-    time, error, start, stop = _local_fit(time_s, base, entry, air, rest - air, noise)
-    span_s = float(time_s[stop - 1] - time_s[start])
-    return Liftoff(time, error, start, stop, plateau_stop, rest, air, noise, spikes, span_s, hold.start, hold.stop)
+    pilot = approach_start(time_s, base, max(entry, 1), air, rest - air)
+    steady = timing.period_s if timing.steady else None
+    found = crossing(time_s, base, entry, air, pilot, noise, level_error(noise, hold.stop - hold.start), steady)
+    hold = _hold_after(time_s, base, found.time_s, hold, hold_s, timing.period_s, stops)
+    if hold.stop - hold.start >= MIN_DWELL_SAMPLES:  # step 7: the same window and degree
+        air = median(base[hold])
+        error = level_error(noise, hold.stop - hold.start)
+        found = crossing(time_s, base, entry, air, pilot, noise, error, steady, found)
+    return Liftoff(
+        source="base",
+        time_s=found.time_s,
+        time_error_s=found.error_s,
+        bias_error_s=found.bias_error_s,
+        slope=found.slope,
+        level_error=level_error(noise, hold.stop - hold.start),
+        fit_start=found.start,
+        fit_stop=found.stop,
+        plateau_stop=left if left > 0 else base.size,
+        hold_start=hold.start,
+        hold_stop=hold.stop,
+        weight_measured_gf=rest - air,
+        weight_error_gf=weight_error_gf(noise, after, hold.stop - hold.start),
+        noise=noise,
+        spikes=spikes,
+        fit_duration_s=float(time_s[found.stop - 1] - time_s[found.start]),
+        rest_level_gf=rest,
+        air_level_gf=air,
+    )

@@ -1,10 +1,14 @@
 """Local polynomial fits in time: the lift-off's crossing and every channel read at an instant.
 
 The fits use the samples' own times (a log need not be sampled at one rate), centred on the
-instant and scaled to [-1, 1] to solve.
+last sample and scaled to [-1, 1] to solve. On evenly spaced samples the scaled times depend
+only on how many there are, so their design and its inverse are computed once per count and
+degree (:func:`steady_fit`).
 """
 
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 
@@ -30,20 +34,23 @@ def polynomial_fit(
     return coefficients, gram_inverse * np.multiply.outer(unscale, unscale)
 
 
-def read_window(time_s: np.ndarray, at_s: float, half_width_s: float) -> tuple[int, int]:
-    """The samples [lo, hi) a channel is read from at ``at_s``: those within ``half_width_s`` of
-    it, and at least two on each side."""
-    lo = int(np.searchsorted(time_s, at_s - half_width_s, side="left"))
-    hi = int(np.searchsorted(time_s, at_s + half_width_s, side="right"))
-    middle = int(np.searchsorted(time_s, at_s))
-    return max(0, min(lo, middle - 2)), min(time_s.size, max(hi, middle + 2))
+@functools.lru_cache(maxsize=2048)
+def _steady_design(count: int, degree: int) -> tuple[np.ndarray, np.ndarray]:
+    """The powers of ``count`` evenly spaced scaled times ending at 0 (-1 .. 0) and the inverse
+    of their Gram matrix (read-only: shared by every fit of this count and degree)."""
+    scaled = (np.arange(count, dtype=float) - (count - 1)) / max(count - 1, 1)
+    powers = scaled[None, :] ** np.arange(degree + 1.0)[:, None]
+    gram_inverse = np.linalg.inv(powers @ powers.T)
+    for kept in (powers, gram_inverse):
+        kept.flags.writeable = False
+    return powers, gram_inverse
 
 
-def value_at(time_s: np.ndarray, values, at_s: float, half_width_s: float) -> tuple:
-    """A channel's value at ``at_s`` from a quadratic through the samples of :func:`read_window`:
-    the value, its rate (per s) and the value's error per unit noise. ``values`` may hold several
-    channels (rows, or a list of arrays): then value and rate are arrays."""
-    lo, hi = read_window(time_s, at_s, half_width_s)
-    window = np.array([row[lo:hi] for row in values]) if isinstance(values, (list, tuple)) else values[..., lo:hi]
-    coefficients, covariance = polynomial_fit(time_s[lo:hi], window.T, at_s, 2)
-    return coefficients[0], coefficients[1], float(np.sqrt(max(covariance[0, 0], 0.0)))
+def steady_fit(values: np.ndarray, period_s: float, degree: int) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`polynomial_fit` of samples ``period_s`` apart, centred on the last (the same
+    numbers, from the cached design)."""
+    count = values.shape[0]
+    powers, gram_inverse = _steady_design(count, degree)
+    unscale = (max(count - 1, 1) * period_s) ** _DOWN_POWERS[degree]
+    coefficients = (gram_inverse @ (powers @ values)) * (unscale if values.ndim == 1 else unscale[:, None])
+    return coefficients, gram_inverse * np.multiply.outer(unscale, unscale)

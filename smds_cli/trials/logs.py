@@ -1,8 +1,9 @@
-"""Reading one trial's load-cell log: the CSV log format of a trial set.
+"""Reading one trial's log: the CSV log format of a trial set.
 
-A log is a CSV with ``time_s``, ``grip_thumb_gf``, ``grip_index_gf`` and ``base_gf`` (any force
-may be in newtons as ``_N``); leading ``#`` lines, a UTF-8 byte-order mark and CRLF line ends
-are accepted. A reader for another log format returns the same :class:`TrialLog`.
+A log is a CSV whose columns a rig names (:mod:`smds_cli.trials.rig`); without a rig, the
+paper's ``time_s``, ``grip_thumb_gf``, ``grip_index_gf`` and ``base_gf`` (any force may be in
+newtons as ``_N``). Leading ``#`` lines, a UTF-8 byte-order mark and CRLF line ends are
+accepted. A reader for another log format returns the same :class:`TrialLog`.
 """
 
 from __future__ import annotations
@@ -12,34 +13,51 @@ import io
 import os
 import stat
 import warnings
-from dataclasses import dataclass
+from dataclasses import KW_ONLY, dataclass, replace
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from smds_cli.errors import TrialRejected
+from smds_cli.trials.rig import GF_PER_NEWTON, PAPER_RIG, Rig
 from smds_cli.user_tables import first_line
 
 FORCE_CHANNELS = ("grip_thumb", "grip_index", "base")
 EXPECTED_FORCES = tuple(f"{channel}_gf" for channel in FORCE_CHANNELS)
-GF_PER_NEWTON = 101.9716
 UNITS = (("_gf", 1.0), ("_N", GF_PER_NEWTON))  # a force channel's name ends in its unit
 MAX_BAD_ROW_FRACTION = 0.01
 MAX_LOG_BYTES = 256 * 2**20  # one trial's log; a 1 kHz log of four channels that long lasts hours
 MAX_READING_GF = 1e7  # a force past this (10 t) is no reading of a grip-lift rig: that row is bad
 MAX_TIME_S = 1e12  # a time past this (31,700 years) is no clock: the log's time is bad
+MAX_POSITION_M = 1e3  # an object more than a kilometre from its rest is no reading
+MAX_ACCELERATION_MS2 = 1e5  # ten thousand g
+OPTIONAL = ("load_gf", "position_m", "acceleration_ms2")  # channels a rig may add
+BOUNDS = {"time_s": MAX_TIME_S, "grip_thumb_gf": MAX_READING_GF, "grip_index_gf": MAX_READING_GF}
+BOUNDS |= {"base_gf": MAX_READING_GF, "load_gf": MAX_READING_GF, "position_m": MAX_POSITION_M}
+BOUNDS |= {"acceleration_ms2": MAX_ACCELERATION_MS2}
 
 
 @dataclass(frozen=True)
 class TrialLog:
-    """One trial's samples in gf, time in s, with the number of unreadable rows dropped."""
+    """One trial's samples: time in s, forces in gf (the grips, the base cell, the total load
+    the digits carry, up positive), the object's height in m and vertical acceleration in
+    m/s^2; a channel the rig lacks is None. ``dropped_rows``: unreadable rows dropped."""
 
     time_s: np.ndarray
     grip_thumb_gf: np.ndarray
     grip_index_gf: np.ndarray
-    base_gf: np.ndarray
-    dropped_rows: int
+    base_gf: np.ndarray | None
+    dropped_rows: int = 0
+    _: KW_ONLY
+    load_gf: np.ndarray | None = None
+    position_m: np.ndarray | None = None
+    acceleration_ms2: np.ndarray | None = None
+
+    def channels(self) -> dict[str, np.ndarray]:
+        """The channels the log has, by name (time first), in a fixed order."""
+        names = ("time_s", "grip_thumb_gf", "grip_index_gf", "base_gf", *OPTIONAL)
+        return {name: getattr(self, name) for name in names if getattr(self, name) is not None}
 
 
 def _position(columns: list[str], name: str) -> int:
@@ -158,51 +176,49 @@ def _numeric_columns(body: bytes, n_columns: int, wanted: list[int]) -> np.ndarr
     return data if wanted == sorted(wanted) else data[:, np.argsort(np.argsort(wanted))]
 
 
-def _bad_rows(data: np.ndarray) -> np.ndarray | None:
-    """Which rows hold a value that is missing, not finite, or past ``MAX_READING_GF`` (forces) or
-    ``MAX_TIME_S`` (time, the first column); None when every row is good (one sum and one maximum
-    decide that, a tenth of what the per-row check costs)."""
+def _bad_rows(data: np.ndarray, bounds: list[float] | None = None) -> np.ndarray | None:
+    """Which rows hold a value that is missing, not finite, or past its column's bound (the first
+    column time, ``MAX_TIME_S``; forces ``MAX_READING_GF`` unless ``bounds`` say otherwise); None
+    when every row is good (one sum and one maximum decide that, a tenth of the per-row check)."""
+    limits = np.array(bounds or [MAX_TIME_S] + [MAX_READING_GF] * (data.shape[1] - 1))
     with np.errstate(over="ignore", invalid="ignore"):  # inf - inf or an overflow: the long way
-        total = np.add.reduce(data, axis=None)
-        if np.isfinite(total) and float(np.abs(data[:, 1:]).max(initial=0.0)) <= MAX_READING_GF:
-            if float(np.abs(data[:, 0]).max(initial=0.0)) <= MAX_TIME_S:
-                return None
-        limits = np.array([MAX_TIME_S] + [MAX_READING_GF] * (data.shape[1] - 1))
+        if np.isfinite(np.add.reduce(data, axis=None)) and bool((np.abs(data).max(axis=0) <= limits).all()):
+            return None
         return ~(np.abs(data) <= limits).all(axis=1)  # NaN compares False: bad
 
 
-def _checked_fast(arrays: list[np.ndarray]) -> bool:
-    """Whether four float64 series of one length are all good, without a copy: every value
-    within its bound (NaN fails every comparison) and time strictly increasing."""
+def _checked_fast(arrays: list[np.ndarray], bounds: list[float]) -> bool:
+    """Whether float64 series of one length are all good, without a copy: every value within its
+    bound (NaN fails every comparison) and time (the first) strictly increasing."""
     if any(a.dtype != np.float64 or a.ndim != 1 or a.size != arrays[0].size for a in arrays) or not arrays[0].size:
         return False
-    for values, bound in zip(arrays, (MAX_TIME_S, MAX_READING_GF, MAX_READING_GF, MAX_READING_GF)):
+    for values, bound in zip(arrays, bounds):
         if not (-bound <= float(values.min()) and float(values.max()) <= bound):
             return False
     return bool(np.greater(arrays[0][1:], arrays[0][:-1]).all())
 
 
 def usable_log(log: TrialLog) -> TrialLog:
-    """The log as the analysis takes it, from any reader: four 1-D float64 arrays of one length,
-    rows with a missing, non-finite or impossible value dropped and counted (more than 1 % of them
-    rejects the trial, ``bad_rows``), and time strictly increasing (``bad_time``)."""
-    arrays = [np.asarray(a) for a in (log.time_s, log.grip_thumb_gf, log.grip_index_gf, log.base_gf)]
-    if _checked_fast(arrays):  # the usual log: nothing to drop, nothing to copy
-        return (
-            log
-            if all(a is b for a, b in zip(arrays, (log.time_s, log.grip_thumb_gf)))
-            else TrialLog(*arrays, log.dropped_rows)
-        )
+    """The log as the analysis takes it, from any reader: 1-D float64 arrays of one length, rows
+    with a missing, non-finite or impossible value in any channel dropped and counted (more than
+    1 % of them rejects the trial, ``bad_rows``), and time strictly increasing (``bad_time``)."""
+    given = log.channels()
+    names, arrays = list(given), [np.asarray(a) for a in given.values()]
+    bounds = [BOUNDS[name] for name in names]
+    if _checked_fast(arrays, bounds):  # the usual log: nothing to drop, nothing to copy
+        if all(a is b for a, b in zip(arrays, given.values())):
+            return log
+        return replace(log, **dict(zip(names, arrays)))
     if any(a.ndim != 1 for a in arrays) or len({a.size for a in arrays}) > 1:
         shapes = ", ".join(str(a.shape) for a in arrays)
-        raise TrialRejected("bad_rows", f"the log's channels are not four series of one length (shapes {shapes})")
+        raise TrialRejected("bad_rows", f"the log's channels are not series of one length (shapes {shapes})")
     if arrays[0].size == 0:
         raise TrialRejected("empty", "the log has no samples")
     try:
         data = np.column_stack([a.astype(np.float64, copy=False) for a in arrays])
     except (TypeError, ValueError):
         raise TrialRejected("bad_rows", "the log's channels do not hold numbers") from None
-    bad = _bad_rows(data)
+    bad = _bad_rows(data, bounds)
     dropped = 0 if bad is None else int(bad.sum())
     if dropped > MAX_BAD_ROW_FRACTION * data.shape[0]:
         raise TrialRejected(
@@ -218,20 +234,58 @@ def usable_log(log: TrialLog) -> TrialLog:
         raise TrialRejected(
             "bad_time", f"time_s does not strictly increase (at {time_s[row + 1]:g} s after {time_s[row]:g} s)"
         )
-    time_s, *forces = data.T.copy()  # each channel contiguous
-    return TrialLog(time_s, *forces, log.dropped_rows + dropped)
+    columns = data.T.copy()  # each channel contiguous
+    return replace(log, **dict(zip(names, columns)), dropped_rows=log.dropped_rows + dropped)
 
 
-def read_log(path: str | os.PathLike) -> TrialLog:
+def _declared_column(columns: list[str], name: str, key: str, rig: Rig) -> int:
+    """Where a column the rig declares is; a missing one names the rig's key."""
+    if name not in columns:
+        shown = ", ".join(columns) if len(", ".join(columns)) <= 200 else ", ".join(columns)[:197] + "..."
+        raise TrialRejected(
+            "bad_columns", f"the log has no column {name!r} ({rig.source}: {key}; the log's columns: {shown})"
+        )
+    return _position(columns, name)
+
+
+def _rig_log(body: bytes, columns: list[str], rig: Rig) -> TrialLog:
+    """The channels a rig declares, read by name and scaled to gf, m and m/s^2 (loads summed)."""
+    wanted = [_declared_column(columns, rig.time_column, "time.column", rig)]
+    wanted += [_declared_column(columns, channel.column, f"{channel.key}.column", rig) for channel in rig.channels]
+    data = _numeric_columns(body, len(columns), wanted)
+    if data.shape[0] == 0:
+        raise TrialRejected("empty", "the log has a header but no samples")
+    read: dict[str, np.ndarray] = {}
+    for column, channel in enumerate(rig.channels, start=1):
+        values = data[:, column] * channel.factor
+        name = {"grip": f"grip_{channel.digit}_gf", "load": "load_gf", "base": "base_gf"}.get(channel.kind)
+        name = name or {"position": "position_m", "acceleration": "acceleration_ms2"}[channel.kind]
+        read[name] = read[name] + values if name in read else values  # two digits' loads: their sum
+    if "grip_both_gf" in read:
+        read["grip_thumb_gf"] = read["grip_index_gf"] = read.pop("grip_both_gf")
+    time_s = data[:, 0] * rig.time_factor if rig.time_factor != 1.0 else np.ascontiguousarray(data[:, 0])
+    return TrialLog(
+        time_s,
+        read.pop("grip_thumb_gf"),
+        read.pop("grip_index_gf"),
+        read.pop("base_gf", None),
+        **{name: np.ascontiguousarray(values) for name, values in read.items()},
+    )
+
+
+def read_log(path: str | os.PathLike, rig: Rig = PAPER_RIG) -> TrialLog:
     """Read one log; raises :class:`TrialRejected` with the reason when it cannot be used.
 
     The header is read as CSV and each channel found by its name (any order, other columns
-    ignored). Rows with a missing or non-numeric value are dropped and counted; more than 1 % of
-    them rejects the trial, as does time that does not strictly increase (:func:`usable_log`).
+    ignored): the names ``rig`` declares, or the paper's layout. Rows with a missing or
+    non-numeric value are dropped and counted; more than 1 % of them rejects the trial, as does
+    time that does not strictly increase (:func:`usable_log`).
     """
     raw = _read_bytes(Path(path))
     body = _after_comments(raw)
     header, columns = _header_columns(body)
+    if rig != PAPER_RIG:
+        return usable_log(_rig_log(body, columns, rig))
     if "time_s" not in columns:
         raise TrialRejected("bad_columns", f"the log has no time_s column ({_header_found(header)})")
     sources = [_force_column(columns, channel) for channel in FORCE_CHANNELS]

@@ -217,7 +217,8 @@ def on_uniform_grid(forces: Forces) -> Forces:
     the grid's samples up to the same instants."""
     grid = uniform_grid(forces.time_s)
     channels = [np.interp(grid, forces.time_s, force) for force in (forces.thumb_gf, forces.index_gf)]
-    channels += [np.interp(grid, forces.time_s, force) for force in (forces.grip_gf, forces.load_gf)]
+    channels += [np.interp(grid, forces.time_s, force) for force in (forces.grip_gf,)]
+    channels.append(None if forces.load_gf is None else np.interp(grid, forces.time_s, forces.load_gf))
     baseline = int(np.searchsorted(grid, forces.time_s[max(forces.baseline - 1, 0)], side="right"))
     plateau_stop = int(np.searchsorted(grid, forces.time_s[forces.plateau_stop - 1], side="right"))
     return replace(

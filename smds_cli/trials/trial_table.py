@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.errors import InputDataError
+from smds_cli.trials.units import in_grams_force
 from smds_cli.user_tables import read_csv_table
 
 TRIAL_TABLE_COLUMNS = ["subject", "weight_gf", "cof", "status", "sm_gf"]  # what the subject bootstrap reads
@@ -37,7 +38,9 @@ def _shown(value) -> str:
 
 def validate_trial_table(table: pd.DataFrame, source: str = "trials table") -> TrialTable:
     """Check a trials table: every weight and CoF given is a positive number, and an ok trial has
-    them, a subject and a finite margin; errors name the row (header = 1) and column."""
+    them, a subject and a finite margin; errors name the row (header = 1) and column. Forces
+    written in newtons (``weight_N``, ``sm_N``) are converted to gf."""
+    table = in_grams_force(table, source, InputDataError)
     missing = [c for c in TRIAL_TABLE_COLUMNS if c not in table.columns]
     if missing:
         raise InputDataError(

@@ -134,7 +134,7 @@ def test_a_huge_bootstrap_is_one_line_before_any_work(run, tmp_path):
     result = run("analyze", trial_set, "--out", tmp_path / "out", "--bootstrap", "1000000000")
     assert result.exit_code == 1 and not (tmp_path / "out").exists()
     assert result.stderr.strip() == (
-        "error: bootstrap must be at most 100000 resamples (1000 is usual; the interval's ends are steady "
+        "error: --bootstrap must be at most 100000 resamples (1000 is usual; the interval's ends are steady "
         "long before), but got 1000000000"
     )
 

@@ -180,10 +180,10 @@ def test_a_failure_on_one_log_costs_only_that_trial(tmp_path, monkeypatch, jobs)
     broken_base = analysis.read_log(folder / point["file"].iloc[2]).base_gf
     real = analysis.analyse_log
 
-    def fails_on_one(log, weight_gf, cof, options):
+    def fails_on_one(log, weight_gf, cof, options, source=None):
         if np.array_equal(log.base_gf, broken_base):
             raise IndexError("index 0 is out of bounds for axis 0 with size 0")
-        return real(log, weight_gf, cof, options)
+        return real(log, weight_gf, cof, options, source)
 
     monkeypatch.setattr(analysis, "analyse_log", fails_on_one)
     monkeypatch.setattr(analysis, "PARALLEL_BATCH", 2)

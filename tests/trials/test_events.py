@@ -127,12 +127,13 @@ def test_peak_rates_within_5_percent(kind, exponent, noise_gf):
 
 def test_grip_load_ratio_and_static_hold():
     """The grip levels off at 520 gf before the hold (both digits): the hold grip is 520 gf and
-    the hold margin 520 - W / (2 mu) (eq. 5 in the static phase); the ratio is F_nm / W."""
+    the hold margin 520 - W / (2 mu) (eq. 5 in the static phase); the ratio is F_nm / F_t, F_t the
+    nominal weight eq. 5 uses on a base-cell rig."""
     trace = event_trace("minjerk")
     result = analyse_log(sample(trace, 1000, 1.8, 0.5, seed=2), 300.0, 0.55)
     assert result["hold_grip_gf"] == pytest.approx(520.0, abs=0.5)
     assert result["hold_sm_gf"] == pytest.approx(520.0 - 300.0 / 1.1, abs=0.5)
-    assert result["grip_load_ratio"] == pytest.approx(result["fn_liftoff_gf"] / result["weight_measured_gf"])
+    assert result["grip_load_ratio"] == pytest.approx(result["fn_liftoff_gf"] / 300.0)
     assert result["grip_load_ratio"] == pytest.approx(np.mean(trace.grip_at(trace.liftoff_s)) / 300.0, abs=0.01)
 
 

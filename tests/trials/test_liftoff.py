@@ -9,7 +9,8 @@ from hypothesis import settings as hypothesis_settings
 from hypothesis import strategies as st
 
 from smds_cli.errors import TrialRejected
-from smds_cli.trials.liftoff import _fit_choice, _fitter, _window_counts, detect_liftoff
+from smds_cli.trials.crossing import fit_choice, fitter, window_counts
+from smds_cli.trials.liftoff import detect_liftoff
 
 from .shapes import LOAD_KINDS, Profile, Trace, random_trace, sample
 
@@ -133,7 +134,7 @@ def test_window_counts_are_the_exact_floors_of_the_log_spaced_lengths():
             while (m + 1) ** 15 <= target:
                 m += 1
             exact.add(m)
-        assert _window_counts(longest).tolist() == sorted(exact)
+        assert window_counts(longest).tolist() == sorted(exact)
 
 
 def documented_choice(time_s, base, stop, noise):
@@ -153,7 +154,7 @@ def documented_choice(time_s, base, stop, noise):
         2.0 * factorials[k] * np.sqrt(max(coefficients[k + 2] ** 2 - (2.0 * noise) ** 2 * variances[k + 2], 0.0))
         for k in range(3)
     ]
-    counts = _window_counts(stop - start)
+    counts = window_counts(stop - start)
     dt = (time_s[stop - 1] - time_s[start]) / (stop - 1 - start)
     predicted = []
     for degree, shape in (
@@ -177,7 +178,9 @@ def test_the_window_follows_the_documented_error_model(noise, curvature):
     time_s = np.arange(1200) / 1000.0
     u = np.maximum(time_s[1000] - time_s, 0.0)
     base = 600.0 * u + curvature * u**2
-    chosen = _fit_choice(_fitter(time_s, base), time_s, base, 1001, 0.0, 1e6, noise)
+    chosen = fit_choice(
+        fitter(time_s, base), time_s, base, 1001, int(np.searchsorted(time_s, time_s[1000] - 0.5)), noise
+    )
     assert chosen == documented_choice(time_s, base, 1001, noise)
     if curvature / noise == 100.0:
         assert chosen[0] == 1 and chosen[1] < 500  # a line over part of the window: the noise term decided

@@ -1,4 +1,5 @@
-"""A channel read at an instant: exact on quadratics, the same for a list of channels as alone."""
+"""Local polynomial fits: exact on polynomials of their degree, the cached even-step fit the same
+numbers as the general one."""
 
 import numpy as np
 import pytest
@@ -6,32 +7,33 @@ from hypothesis import given
 from hypothesis import settings as hypothesis_settings
 from hypothesis import strategies as st
 
-from smds_cli.trials.local_fit import value_at
+from smds_cli.trials.local_fit import polynomial_fit, steady_fit
 
 
 @hypothesis_settings(max_examples=30)
 @given(
     coefficients=st.lists(st.floats(-500.0, 500.0), min_size=3, max_size=3),
-    at=st.floats(0.3, 0.7),
-    half_width=st.floats(0.005, 0.05),
+    centre=st.floats(0.3, 0.7),
+    count=st.integers(6, 60),
 )
-def test_value_at_is_exact_on_quadratics(coefficients, at, half_width):
-    # Truth: a quadratic's value and slope, evaluated by numpy's polyval and calculus.
-    time_s = np.arange(0.0, 1.0, 0.001)
-    values = np.polyval(coefficients, time_s)
-    value, rate, _ = value_at(time_s, values, at, half_width)
-    assert value == pytest.approx(np.polyval(coefficients, at), abs=1e-6)
-    assert rate == pytest.approx(2 * coefficients[0] * at + coefficients[1], abs=1e-4)
+def test_polynomial_fit_is_exact_on_quadratics(coefficients, centre, count):
+    # Truth: a quadratic's value, slope and half its curvature at the centre, by calculus.
+    time_s = centre - 0.001 * np.arange(count)[::-1]
+    a, b, c = coefficients
+    values = a * time_s**2 + b * time_s + c
+    fitted, covariance = polynomial_fit(time_s, values, centre, 2)
+    assert fitted[0] == pytest.approx(a * centre**2 + b * centre + c, abs=1e-6)
+    assert fitted[1] == pytest.approx(2 * a * centre + b, abs=1e-3)
+    assert covariance.shape == (3, 3)
 
 
-def test_value_at_reads_a_list_of_channels_as_rows():
-    # Truth: the same call on a 2-D array and on each channel alone.
-    time_s = np.arange(0.0, 1.0, 0.001)
-    channels = [np.sin(7.0 * time_s), np.cos(3.0 * time_s) * 40.0]
-    as_list = value_at(time_s, channels, 0.4321, 0.02)
-    as_rows = value_at(time_s, np.vstack(channels), 0.4321, 0.02)
-    alone = [value_at(time_s, channel, 0.4321, 0.02) for channel in channels]
-    for k in range(2):
-        assert as_list[k] == pytest.approx(as_rows[k], rel=1e-12)
-        assert as_list[k] == pytest.approx([alone[0][k], alone[1][k]], rel=1e-9)
-    assert as_list[2] == pytest.approx(alone[0][2])
+def test_steady_fit_equals_the_general_fit_on_even_samples():
+    # Truth: polynomial_fit on the same samples (the general path, no cached design).
+    period_s = 0.002
+    time_s = 1.0 + period_s * np.arange(40)
+    values = np.sin(9.0 * time_s) * 300.0
+    for degree in (1, 2, 3):
+        general, general_covariance = polynomial_fit(time_s, values, float(time_s[-1]), degree)
+        steady, steady_covariance = steady_fit(values, period_s, degree)
+        assert steady == pytest.approx(general, rel=1e-8, abs=1e-8)
+        assert steady_covariance == pytest.approx(general_covariance, rel=1e-8, abs=1e-12)

@@ -202,7 +202,10 @@ def test_a_log_in_single_precision_or_integers_is_analysed_in_double():
         arrays = [log.time_s] + [np.round(a).astype(dtype) for a in (log.grip_thumb_gf, log.grip_index_gf, log.base_gf)]
         narrow = TrialLog(log.time_s.astype(np.float32) if dtype == np.float32 else log.time_s, *arrays[1:], 0)
         wide = TrialLog(*(np.asarray(a, dtype=float) for a in (narrow.time_s, *arrays[1:])), 0)
-        assert analyse_log(narrow, 300.0, 0.55) == analyse_log(wide, 300.0, 0.55)
+        narrow_values, wide_values = analyse_log(narrow, 300.0, 0.55), analyse_log(wide, 300.0, 0.55)
+        assert narrow_values.keys() == wide_values.keys()
+        for key, value in narrow_values.items():  # equal, NaN to NaN
+            assert value == wide_values[key] or (value != value and wide_values[key] != wide_values[key]), key
 
 
 def two_digit_trace(weight: float, cof: float, thumb_margin: float, index_margin: float) -> Trace:
@@ -265,13 +268,15 @@ def test_an_index_cell_saturating_alone_saturates_the_trial():
 
 
 def test_an_index_cell_near_its_limit_is_warned_of():
-    # The index reads slip + 250 gf = 2393 gf at lift-off and 2565 gf 25 ms later, the last of the
-    # samples F_nm is read from: within 3 % of a 2600 gf limit, under it; the thumb (2183 gf, and
-    # under 2400 gf by then) is not. Truth: the formulas' readings against the limit.
+    # The index reads slip + 250 gf = 2393 gf at lift-off, the last of the samples F_nm is read
+    # from: within 3 % of a 2450 gf limit (2376.5 gf), under it; the thumb (2183 gf) is not. The
+    # index passes the limit after lift-off: that costs the hold's figures only. Truth: the
+    # formulas' readings against the limit.
     trace = two_digit_trace(600.0, 0.14, 40.0, 250.0)
-    result = analyse_log(sample(trace, 500, 2.0, 0.2, seed=8), 600.0, 0.14, AnalysisOptions(limit_gf=2600.0))
+    result = analyse_log(sample(trace, 500, 2.0, 0.2, seed=8), 600.0, 0.14, AnalysisOptions(limit_gf=2450.0))
     assert result["status"] == "ok" and "near saturation: the index cell read" in result["warnings"]
-    assert "the thumb cell" not in result["warnings"]
+    assert "near saturation: the thumb cell" not in result["warnings"]
+    assert result["sm_gf"] == pytest.approx((40.0 + 250.0) / 2.0, abs=1.0)
 
 
 def test_one_glitch_sample_is_despiked_not_a_saturation():
@@ -419,7 +424,7 @@ def test_a_time_column_in_milliseconds_is_named():
         ("nans", "bad_rows", "30 of 2000 rows have a missing, non-numeric or impossible value"),
         ("huge", None, "dropped rows: 1 unreadable row(s) dropped"),
         ("backwards", "bad_time", "time_s does not strictly increase (at 0.9985 s after 0.999 s)"),
-        ("short", "bad_rows", "not four series of one length"),
+        ("short", "bad_rows", "not series of one length"),
     ],
 )
 def test_a_log_from_any_reader_is_checked(change, status, reason):
@@ -517,14 +522,14 @@ def test_the_static_hold_ends_before_the_put_down():
 def test_the_measured_weights_error_is_that_of_two_medians():
     # Truth: simulation. The measured weight is the rest level's median (n1 samples) minus the
     # in-air level's (n2): over 4,000 draws of Gaussian noise its standard deviation is that of
-    # the difference of two medians, which _level_error_gf states (each sqrt(pi / 2) sigma /
+    # the difference of two medians, which weight_error_gf states (each sqrt(pi / 2) sigma /
     # sqrt(n)), within 5 %; the rest level's term counts (n1 = 25 of n2 = 200 here).
-    from smds_cli.trials.trial import _level_error_gf
+    from smds_cli.trials.liftoff import weight_error_gf
 
     rng = np.random.default_rng(6)
     rest = np.median(rng.normal(0.0, 2.0, (4000, 25)), axis=1)
     air = np.median(rng.normal(0.0, 2.0, (4000, 200)), axis=1)
-    assert _level_error_gf(2.0, 25, 200) == pytest.approx(float(np.std(rest - air)), rel=0.05)
+    assert weight_error_gf(2.0, 25, 200) == pytest.approx(float(np.std(rest - air)), rel=0.05)
 
 
 def test_a_gap_inside_the_liftoffs_fit_rejects_even_before_the_grips_reading():

@@ -1,0 +1,249 @@
+"""WAY-EEG-GAL series (Luciw, Jarocka & Edin 2014, Scientific Data 1:140047) as a trial set.
+
+Each ``WS_P<participant>_S<series>.mat`` holds a struct ``ws``: ``ws.win(k)`` is one lift's window
+(``kin``, samples x channels at 500 Hz, sample i at 0.002 i s; ``weight`` and ``surf`` codes;
+``weight_prev``, ``surf_prev``, ``trial_start_time``, ``LEDon``, ``LEDoff``) and ``ws.names.kin``
+names the channels (as the dataset's own ``WEEG_FindEvents.m`` reads them). The import writes
+one log per window with the channels the analysis needs, found by name: ``FZ1`` and ``FZ2``
+(index and thumb normal force, N, stored negated), ``FX1`` and ``FX2`` (their tangential forces,
+N) and ``Pz1`` (the object's height, cm: the event code's thresholds are in cm/s); a
+``rig.json`` saying so, with the lift-off from the object's height; and ``trials.csv``. Weight
+codes 1, 2, 4 are 165, 330 and 660 g; surface codes 1, 2, 3 sandpaper, suede and silk. The
+dataset measures no friction coefficient: the caller gives one per surface, and the manifest
+says so. Each log starts at ``LEDon`` (the cue of this lift: hand at rest, object standing; the
+window may open on the previous lift's replacement), times kept as the dataset's.
+
+One file that cannot be read, or one window that is not a lift window, is that file's or that
+window's problem (listed, not imported); the others are imported.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from smds_cli.errors import InputDataError
+from smds_cli.files import output_folder
+from smds_cli.trials.margins import MAX_COF
+from smds_cli.trials.mat_files import read_mat
+
+DATASET = "WAY-EEG-GAL (Luciw, Jarocka & Edin 2014, Scientific Data 1:140047)"
+PERIOD_S = 0.002  # 500 Hz
+WEIGHTS_G = {1: 165.0, 2: 330.0, 4: 660.0}
+SURFACES = {1: "sandpaper", 2: "suede", 3: "silk"}
+CHANNELS = {  # ws.names.kin's name: the rig's channel
+    "FZ1 - force z plate 1": {"kind": "grip", "digit": "index", "units": "N", "sign": -1},
+    "FZ2 - force z plate 2": {"kind": "grip", "digit": "thumb", "units": "N", "sign": -1},
+    "FX1 - force x plate 1": {"kind": "load", "digit": "index", "units": "N", "sign": 1},
+    "FX2 - force x plate 2": {"kind": "load", "digit": "thumb", "units": "N", "sign": 1},
+    "Pz1 - position z sensor 1": {"kind": "position", "units": "cm", "sign": 1},
+}
+FILE_NAME = re.compile(r"WS_P(\d+)_S(\d+)\.mat$", re.IGNORECASE)
+MAX_WINDOW_SAMPLES = 500 * 600  # ten minutes at 500 Hz: no lift window is longer
+NOTE = "imported from WAY-EEG-GAL by smds import way-eeg-gal"
+
+
+@dataclass(frozen=True, kw_only=True)
+class ImportResult:
+    """What an import wrote: the trial set's folder, how many windows became trials, and each
+    file's or window's problem ("file: reason", "file, window k: reason")."""
+
+    folder: Path
+    trials: int
+    problems: tuple[str, ...]
+
+
+def _rig() -> dict:
+    channels = [{"column": name, **channel} for name, channel in CHANNELS.items()]
+    return {"format": "smds-rig", "version": 1, "name": "WAY-EEG-GAL", "description": f"{DATASET}; {NOTE}",
+            "time": {"column": "time_s", "units": "s"}, "liftoff": "position", "channels": channels}  # fmt: skip
+
+
+def _series_of(path: Path, ws: dict) -> tuple[int, int]:
+    """The participant and series: from the file's name, else from ``ws.participant`` / ``ws.series``."""
+    match = FILE_NAME.search(path.name)
+    if match:
+        return int(match.group(1)), int(match.group(2))
+    try:
+        return int(ws["participant"]), int(ws["series"])
+    except (KeyError, TypeError, ValueError):
+        raise InputDataError(
+            f"{path}: cannot tell the participant and series (expected a name WS_P<participant>_S<series>.mat)"
+        ) from None
+
+
+def _columns(path: Path, ws: object) -> tuple[dict, list[int], list]:
+    """``ws`` as a struct, where each needed channel is in ``kin``, and the windows."""
+    if not isinstance(ws, dict) or "win" not in ws or "names" not in ws:
+        raise InputDataError(f"{path}: ws is not a WAY-EEG-GAL series struct (expected the fields win and names)")
+    names = ws["names"].get("kin") if isinstance(ws["names"], dict) else None
+    if names is None or isinstance(names, str) or np.ndim(names) != 1:
+        raise InputDataError(f"{path}: ws.names.kin is not a list of channel names")
+    names = [str(name).strip() for name in np.asarray(names, dtype=object).tolist()]
+    missing = [name for name in CHANNELS if name not in names]
+    if missing:
+        raise InputDataError(f"{path}: ws.names.kin has no channel {missing[0]!r} (it names {len(names)} channels)")
+    positions = [names.index(name) for name in CHANNELS]
+    windows = ws["win"] if isinstance(ws["win"], list) else [ws["win"]]
+    return ws, positions, windows
+
+
+def _scalar(window: dict, field: str) -> float:
+    value = window.get(field, np.nan)
+    try:
+        value = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return float("nan")
+    return float(value) if value.size == 1 else float("nan")
+
+
+def _window_log(window: object, positions: list[int], width: int) -> tuple[pd.DataFrame, float]:
+    """One window's log (from ``LEDon``) and where it starts; raises ValueError saying what is wrong."""
+    if not isinstance(window, dict) or "kin" not in window:
+        raise ValueError("not a lift window (expected a struct with kin)")
+    kin = window["kin"]
+    if not isinstance(kin, np.ndarray) or kin.ndim != 2 or kin.shape[1] != width or kin.dtype.kind not in "fiub":
+        shape = getattr(kin, "shape", type(kin).__name__)
+        raise ValueError(f"kin is not numbers of samples x {width} channels (found {shape})")
+    if not 0 < kin.shape[0] <= MAX_WINDOW_SAMPLES:
+        raise ValueError(f"kin holds {kin.shape[0]} samples (expected 1 to {MAX_WINDOW_SAMPLES})")
+    time_s = PERIOD_S * np.arange(1, kin.shape[0] + 1)
+    led_on = _scalar(window, "LEDon")
+    first = int(np.searchsorted(time_s, led_on - 1e-9)) if np.isfinite(led_on) and led_on < time_s[-1] else 0
+    columns = {"time_s": time_s[first:]}
+    columns |= {name: kin[first:, k].astype(float) for name, k in zip(CHANNELS, positions)}
+    return pd.DataFrame(columns), float(time_s[first])
+
+
+def _trial_row(path, participant, series, number, window, start_s, cof: dict[str, float]) -> dict:
+    """One window's manifest row; raises ValueError for a code the dataset does not have."""
+    weight, surface = _scalar(window, "weight"), _scalar(window, "surf")
+    if weight not in WEIGHTS_G:
+        raise ValueError(f"weight code {weight:g} is none of the dataset's ({', '.join(map(str, WEIGHTS_G))})")
+    if surface not in SURFACES:
+        raise ValueError(f"surface code {surface:g} is none of the dataset's ({', '.join(map(str, SURFACES))})")
+    name = SURFACES[int(surface)]
+    if name not in cof:
+        raise InputDataError(
+            f"{path}, window {number}: no friction coefficient given for surface {name!r} (the dataset measures "
+            "none; give one for every surface imported)"
+        )
+    previous_weight, previous_surface = _scalar(window, "weight_prev"), _scalar(window, "surf_prev")
+    trial = f"P{participant}_S{series}_w{number:02d}"
+    return {
+        "trial_id": trial, "subject": f"P{participant}", "weight_gf": WEIGHTS_G[int(weight)], "cof": cof[name],
+        "repetition": number, "file": f"logs/P{participant}_S{series}/w{number:02d}.csv", "series": series,
+        "surface": name, "cof_source": "given on import: WAY-EEG-GAL measures no friction coefficient",
+        "previous_weight_gf": WEIGHTS_G.get(int(previous_weight), np.nan) if np.isfinite(previous_weight) else np.nan,
+        "previous_surface": SURFACES.get(int(previous_surface), "") if np.isfinite(previous_surface) else "",
+        "log_start_s": start_s, "led_on_s": _scalar(window, "LEDon"), "led_off_s": _scalar(window, "LEDoff"),
+        "trial_start_time": _scalar(window, "trial_start_time"),
+    }  # fmt: skip
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Series:
+    """One series file opened: its windows, where the needed channels are in ``kin`` and how
+    many channels ``kin`` has, and its participant and series numbers."""
+
+    path: Path
+    windows: list
+    positions: list[int]
+    width: int
+    participant: int
+    series: int
+
+
+def _open_series(path: Path) -> _Series:
+    """A series file read and checked as the dataset lays it out (one InputDataError line otherwise)."""
+    ws, positions, windows = _columns(path, read_mat(path, "ws"))
+    participant, series = _series_of(path, ws)
+    width = len(np.asarray(ws["names"]["kin"], dtype=object))
+    return _Series(path=path, windows=windows, positions=positions, width=width, participant=participant,
+                   series=series)  # fmt: skip
+
+
+def _import_windows(series: _Series, staging: Path, cof: dict[str, float], problems: list[str]) -> list[dict]:
+    """A series' windows written as logs into ``staging``; each window's problem noted."""
+    rows = []
+    for number, window in enumerate(series.windows, start=1):
+        try:
+            log, start_s = _window_log(window, series.positions, series.width)
+            row = _trial_row(series.path, series.participant, series.series, number, window, start_s, cof)
+        except ValueError as problem:
+            problems.append(f"{series.path.name}, window {number}: {problem}")
+            continue
+        target = staging / row["file"]
+        target.parent.mkdir(parents=True, exist_ok=True)
+        with target.open("w", encoding="utf-8", newline="\n") as handle:
+            handle.write(f"# {NOTE}: {series.path.name}, window {number}\n")
+            log.to_csv(handle, index=False, float_format="%.7g", lineterminator="\n")
+        rows.append(row)
+    return rows
+
+
+def check_cof(cof: dict[str, float]) -> dict[str, float]:
+    """The friction coefficient per surface name: each a surface of the dataset and a number in (0, 2]."""
+    for surface, value in cof.items():
+        if surface not in SURFACES.values():
+            raise InputDataError(f"friction coefficients: {surface!r} is no surface of the dataset "
+                                 f"(expected {', '.join(SURFACES.values())})")  # fmt: skip
+        if not (isinstance(value, (int, float)) and 0 < value <= MAX_COF):
+            raise InputDataError(f"friction coefficient of {surface}: expected a number in (0, {MAX_COF:g}], "
+                                 f"but got {value!r}")  # fmt: skip
+    return dict(cof)
+
+
+def _manifest_text(rows: list[dict], cof: dict[str, float]) -> str:
+    given = ", ".join(f"{surface}={value:g}" for surface, value in cof.items())
+    header = (f"# {NOTE} ({DATASET}); the dataset measures no friction coefficient: cof is the value given for each "
+              f"surface on import ({given})\n")  # fmt: skip
+    return header + pd.DataFrame(rows).to_csv(index=False, lineterminator="\n")
+
+
+def import_way_eeg_gal(
+    files: list[str | Path],
+    out: str | Path,
+    cof: dict[str, float],
+    progress: Callable[[int, int], None] | None = None,
+) -> ImportResult:
+    """Write a trial set (trials.csv, one log per lift window, rig.json) into ``out`` from
+    WAY-EEG-GAL series files, with ``cof`` the friction coefficient of each surface (by name).
+    The whole set appears together (staged); a file or window that cannot be imported is listed
+    in the result's problems; none importable is an error."""
+    paths = [Path(file) for file in files]
+    cof = check_cof(cof)
+    problems: list[str] = []
+    rows: list[dict] = []
+    seen: dict[tuple[int, int], Path] = {}
+    with output_folder(out, paths) as staging:
+        for done, path in enumerate(paths, start=1):
+            try:
+                series = _open_series(path)
+            except InputDataError as problem:
+                problems.append(str(problem))
+                continue
+            finally:
+                if progress is not None:
+                    progress(done, len(paths))
+            key = (series.participant, series.series)
+            if key in seen:
+                problems.append(
+                    f"{path}: participant {key[0]}, series {key[1]} again (as in {seen[key]}): not imported"
+                )
+                continue
+            seen[key] = path
+            rows += _import_windows(series, staging, cof, problems)
+        if not rows:
+            raise InputDataError(
+                f"no lift window could be imported (first problem: {problems[0] if problems else '-'})"
+            )
+        (staging / "trials.csv").write_text(_manifest_text(rows, cof), encoding="utf-8")
+        (staging / "rig.json").write_text(json.dumps(_rig(), indent=2) + "\n", encoding="utf-8")
+    return ImportResult(folder=Path(out), trials=len(rows), problems=tuple(problems))
