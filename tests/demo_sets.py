@@ -63,3 +63,59 @@ def formula_set(folder: Path, trials: list[tuple[str, str, float, float, float, 
         folder / "trials.csv", index=False
     )
     return folder
+
+
+INSTRUMENTED_RIG = {
+    "name": "instrumented object (two plates, a height sensor)",
+    "time": {"column": "t_ms", "units": "ms"},
+    "channels": [
+        {"kind": "grip", "digit": "index", "column": "FZ1", "units": "N", "sign": -1},
+        {"kind": "grip", "digit": "thumb", "column": "FZ2", "units": "N", "sign": -1},
+        {"kind": "load", "digit": "index", "column": "FX1", "units": "N"},
+        {"kind": "load", "digit": "thumb", "column": "FX2", "units": "N"},
+        {"kind": "position", "column": "Pz1", "units": "cm"},
+    ],
+}
+
+
+def instrumented_set(
+    folder: Path, trials: list[tuple[str, str, float, float, float, float]], liftoff: str = ""
+) -> Path:
+    """The trials of :func:`formula_set` recorded by an instrumented object instead of a base cell
+    (tests/trials/instrumented.py): per-plate normal forces in N stored negated, per-plate
+    tangential forces in N, the object's height in cm, time in ms, with a ``rig.json`` saying
+    so (``liftoff``: its source, default the rig's first)."""
+    import json
+
+    from tests.trials.instrumented import Lift, sample_lift
+    from tests.trials.shapes import Profile, Trace, grip_scaled
+
+    rows = []
+    for k, (trial_id, subject, weight, cof, thumb_margin, index_margin) in enumerate(trials):
+        load = Profile("minjerk", 0.45, 0.8, 1.3 * weight)
+        liftoff_s = load.when(weight)
+        slip = weight / (2.0 * cof)
+        thumb = grip_scaled(Profile("minjerk", 0.40, 1.0, 1.0), liftoff_s, slip + thumb_margin)
+        index = grip_scaled(Profile("minjerk", 0.41, 0.99, 1.0), liftoff_s, slip + index_margin)
+        lift = Lift(Trace(load, thumb, index, weight), thumb_share=0.5)
+        log = sample_lift(lift, 500, 2.0, 0.05, 1e-5, seed=k, channels=("load", "position"))
+        newtons = 1.0 / 101.9716
+        table = pd.DataFrame(
+            {
+                "t_ms": log.time_s * 1000.0,
+                "FZ1": -log.grip_index_gf * newtons,
+                "FZ2": -log.grip_thumb_gf * newtons,
+                "FX1": 0.5 * log.load_gf * newtons,
+                "FX2": 0.5 * log.load_gf * newtons,
+                "Pz1": log.position_m * 100.0,
+            }
+        )
+        (folder / "logs").mkdir(parents=True, exist_ok=True)
+        table.to_csv(folder / "logs" / f"{trial_id}.csv", index=False, float_format="%.9g")
+        rows.append((trial_id, subject, weight, cof, k + 1, f"logs/{trial_id}.csv"))
+    pd.DataFrame(rows, columns=["trial_id", "subject", "weight_gf", "cof", "repetition", "file"]).to_csv(
+        folder / "trials.csv", index=False
+    )
+    rig = dict(INSTRUMENTED_RIG, **({"liftoff": liftoff} if liftoff else {}))
+    (folder / "rig.json").write_text(json.dumps(rig, indent=2))
+    return folder

@@ -167,6 +167,8 @@ def _trial_rates_and_hold(ax, measures: TrialMeasures) -> None:
     as a shaded span with its mean grip."""
     values, forces = measures.values, measures.forces
     for name, force, marker in (("grip", forces.grip_gf, "^"), ("load", forces.load_gf, "v")):
+        if force is None:  # a rig that does not see the load
+            continue
         when, rate = values.get(f"peak_{name}_rate_time_s", np.nan), values.get(f"peak_{name}_rate_gfs", np.nan)
         if np.isfinite(when):
             level = float(np.interp(when, forces.time_s, force))
@@ -189,7 +191,8 @@ def _trial_margin(ax, measures: TrialMeasures) -> None:
     values, liftoff_s = measures.values, measures.liftoff.time_s
     ax.axvline(liftoff_s, color="black", linestyle="--", linewidth=1.0, label=f"lift-off {liftoff_s:.3f} s")
     forces = measures.forces
-    highest = max(float(np.max(forces.thumb_gf)), float(np.max(forces.index_gf)), float(np.max(forces.load_gf)), 1.0)
+    loads = [] if forces.load_gf is None else [float(np.max(forces.load_gf))]
+    highest = max(float(np.max(forces.thumb_gf)), float(np.max(forces.index_gf)), *loads, 1.0)
     # A slip force far above every reading (a CoF typed as 1e-300) would squash the traces flat.
     on_scale = measures.slip_gf <= OFF_SCALE * highest
     ax.axhline(
@@ -227,17 +230,22 @@ def plot_trial(log: TrialLog, measures: TrialMeasures | None = None, ax=None, ti
     load the fingers carry, tared; with ``measures`` the contacts, load start, the peak grip and
     load rates, lift-off, the slip force W / (2 mu), F_nm at lift-off and the margin Sm between
     them, and the static hold with its grip. Without (a trial the
-    analysis rejects) the raw readings, grips and base."""
+    analysis rejects) the raw readings, grips and base or load (whichever the rig has)."""
     ax = _axes(ax, size=(10.5, 4.5))
     if measures is None:
         ax.plot(log.time_s, log.grip_thumb_gf, label="grip, thumb", linewidth=1.4)
         ax.plot(log.time_s, log.grip_index_gf, label="grip, index", linewidth=1.2, linestyle="--")
-        ax.plot(log.time_s, log.base_gf, label="base (as read)", linewidth=1.2)
+        if log.base_gf is not None:
+            ax.plot(log.time_s, log.base_gf, label="base (as read)", linewidth=1.2)
+        if log.load_gf is not None:
+            ax.plot(log.time_s, log.load_gf, label="load (as read)", linewidth=1.2)
     else:
         forces = measures.forces
         ax.plot(forces.time_s, forces.thumb_gf, label="grip, thumb", linewidth=1.4)
         ax.plot(forces.time_s, forces.index_gf, label="grip, index", linewidth=1.2, linestyle="--")
-        ax.plot(forces.time_s, forces.load_gf, label="load (weight off the base)", linewidth=1.2)
+        if forces.load_gf is not None:
+            source = "weight off the base" if measures.liftoff.source == "base" else "the load sensors' total"
+            ax.plot(forces.time_s, forces.load_gf, label=f"load ({source})", linewidth=1.2)
         _trial_events(ax, measures.values)
         _trial_rates_and_hold(ax, measures)
         _trial_margin(ax, measures)

@@ -34,6 +34,7 @@ from smds_cli.trials.analysis import analyse_trial_set
 from smds_cli.trials.human_table import read_human_table
 from smds_cli.trials.logs import read_log
 from smds_cli.trials.manifest import read_manifest
+from smds_cli.trials.rig import trial_set_rig
 from smds_cli.trials.trial import AnalysisOptions, measure_trial
 from smds_cli.user_tables import read_csv_table
 
@@ -143,12 +144,13 @@ def _trial_figure(trials: Path | None, trial_id: str | None, options: AnalysisOp
     if rows.index[0] in manifest.problems:
         raise InputDataError(f"{manifest.path}: {manifest.problems[rows.index[0]]}")
     row = rows.iloc[0]
+    rig = trial_set_rig(folder)
     try:
-        log = read_log(folder / row["file"])
+        log = read_log(folder / row["file"], rig)
     except TrialRejected as rejected:  # nothing to draw: say which trial and why
         raise InputDataError(f"{folder}: trial {row['trial_id']}: {rejected.status}: {rejected.reason}") from None
     try:
-        measures = measure_trial(log, row["weight_gf"], row["cof"], options)
+        measures = measure_trial(log, row["weight_gf"], row["cof"], options, rig.liftoff)
     except TrialRejected as rejected:
         title = f"Trial {row['trial_id']}: {rejected.status}: {rejected.reason}"
         return plot_trial(log, None, title="\n".join(textwrap.wrap(title, 95)))

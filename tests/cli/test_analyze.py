@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tests.demo_sets import demo_subset, formula_set
+from tests.demo_sets import demo_subset, formula_set, instrumented_set
 
 
 def small_trial_set(folder, broken: bool = False):
@@ -152,3 +152,46 @@ def test_synth_never_overwrites_a_users_readme(run, tmp_path, monkeypatch):
     nan = run("synth", tmp_path / "other", "--noise-gf", "nan")
     assert nan.exit_code == 1 and "noise_gf must be a number from 0 to 1000 gf, but got nan" in nan.stderr
     assert not (tmp_path / "other").exists()
+
+
+RIG_TRIALS = [(f"t{k}", f"E{k}", 300.0, 0.55, 20.0 + 3 * k, 14.0 + 2 * k) for k in range(4)]
+
+
+@pytest.mark.parametrize("liftoff", ["position", "load"])
+def test_an_instrumented_rig_goes_through_analyze_as_the_base_cell_rig(run, tmp_path, liftoff):
+    """The same formula trials recorded by a base cell and by an instrumented object (columns
+    FZ1, FZ2, FX1, FX2, Pz1 in N and cm, time in ms, a rig.json): the same margins (truth: the
+    planted mean margin, (thumb + index) / 2) and the lift-off's source named in trials.csv."""
+    base = formula_set(tmp_path / "base", RIG_TRIALS)
+    instrumented = instrumented_set(tmp_path / "rig", RIG_TRIALS, liftoff)
+    tables = {}
+    for name, folder in (("base", base), ("rig", instrumented)):
+        result = run("analyze", folder, "--out", tmp_path / f"out-{name}")
+        assert result.exit_code == 0, result.output
+        tables[name] = pd.read_csv(tmp_path / f"out-{name}" / "trials.csv")
+    planted = [(thumb + index) / 2 for *_, thumb, index in RIG_TRIALS]
+    assert tables["base"]["liftoff_source"].tolist() == ["base"] * 4
+    assert tables["rig"]["liftoff_source"].tolist() == [liftoff] * 4
+    for table in tables.values():
+        assert table["status"].tolist() == ["ok"] * 4
+        assert table["sm_gf"].to_numpy() == pytest.approx(planted, abs=0.3)
+    figure = run("plot", "trial", "--trials", instrumented, "--out", tmp_path / "trial.png")
+    assert figure.exit_code == 0, figure.output
+    assert (tmp_path / "trial.png").stat().st_size > 0
+
+
+def test_units_n_writes_every_force_in_newtons(run, tmp_path):
+    """--units N: trials.csv and optimum.csv name their forces _N and hold gf / 101.9716 (1 N =
+    1000 / 9.80665 gf); Sm% has no unit and is unchanged."""
+    folder = instrumented_set(tmp_path / "rig", RIG_TRIALS)
+    grams = run("analyze", folder, "--out", tmp_path / "gf", "--format", "csv")
+    newtons = run("analyze", folder, "--out", tmp_path / "N", "--units", "N", "--format", "csv")
+    assert grams.exit_code == 0 and newtons.exit_code == 0, newtons.output
+    for name in ("trials.csv", "optimum.csv"):
+        in_gf, in_n = pd.read_csv(tmp_path / "gf" / name), pd.read_csv(tmp_path / "N" / name)
+        assert "sm_N" in in_n.columns and "sm_gf" not in in_n.columns
+        assert in_n["sm_N"].to_numpy() == pytest.approx(in_gf["sm_gf"].to_numpy() * 9.80665 / 1000.0, rel=1e-6)
+        assert in_n["sm_pct"].to_numpy() == pytest.approx(in_gf["sm_pct"].to_numpy())
+    assert "sm_N" in newtons.stdout.splitlines()[0]
+    shown = run("analyze", folder, "--out", tmp_path / "N2", "--units", "N")
+    assert "Sm (N)" in shown.stdout and "2.942 N" in shown.stdout
