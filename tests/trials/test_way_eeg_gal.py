@@ -1,0 +1,170 @@
+"""WAY-EEG-GAL series files as trial sets: files written here in the dataset's layout with
+scipy.io.savemat (``ws.win(k).kin``, ``ws.names.kin``, 500 Hz, weight and surface codes, as its
+own WEEG_FindEvents.m reads them), from analytic instrumented lifts (tests/trials/instrumented.py)."""
+
+import numpy as np
+import pandas as pd
+import pytest
+import scipy.io
+from scipy.signal import savgol_filter
+
+from smds_cli.errors import InputDataError
+from smds_cli.trials.analysis import analyse_trial_set
+from smds_cli.trials.way_eeg_gal import import_way_eeg_gal
+
+from .instrumented import Lift, sample_lift
+from .shapes import Profile, Trace, grip_scaled
+
+NAMES = [  # the dataset's channel names (ws.names.kin), some of its other channels between
+    "Px4 - position x sensor 4",
+    "FX1 - force x plate 1",
+    "FZ1 - force z plate 1",
+    "Pz1 - position z sensor 1",
+    "FX2 - force x plate 2",
+    "GF",
+    "FZ2 - force z plate 2",
+    "LF",
+]
+WEIGHT_CODES = {165.0: 1, 330.0: 2, 660.0: 4}  # the dataset's documentation
+SURFACE_CODES = {"sandpaper": 1, "suede": 2, "silk": 3}
+COF = {"sandpaper": 1.0, "suede": 0.7, "silk": 0.35}
+N_PER_GF = 9.80665e-3
+LED_ON_S = 0.4  # the cue: the window opens before it
+
+
+def window_lift(weight_g: float, cof: float, margin_gf: float, delay_s: float = 0.0) -> Lift:
+    """A lift of ``weight_g`` (gf) whose mean grip reads the slip force plus ``margin_gf`` at
+    lift-off (the planted truth); the load starts ``delay_s`` after 1.0 s."""
+    load = Profile("minjerk", 1.0 + delay_s, 0.7, 1.3 * weight_g)
+    liftoff_s = load.when(weight_g)
+    slip = weight_g / (2.0 * cof)
+    thumb = grip_scaled(Profile("minjerk", 0.95 + delay_s, 0.9, 1.0), liftoff_s, slip + margin_gf + 1.0)
+    index = grip_scaled(Profile("minjerk", 0.96 + delay_s, 0.89, 1.0), liftoff_s, slip + margin_gf - 1.0)
+    return Lift(Trace(load, thumb, index, weight_g))
+
+
+def kin_of(lift: Lift, seed: int) -> np.ndarray:
+    """The window's kin (samples x channels, sample i at 0.002 i s): plates' normal forces in N,
+    stored negated, tangential forces in N (the digits share the load), the object's height in cm
+    (resting 3 cm above the sensors' origin), with 0.01 N and 0.002 cm of noise."""
+    log = sample_lift(lift, 500.0, 3.0, 0.0, seed=seed, phase=1.0)
+    rng = np.random.default_rng(seed)
+    columns = {
+        "FZ1 - force z plate 1": -log.grip_index_gf * N_PER_GF,
+        "FZ2 - force z plate 2": -log.grip_thumb_gf * N_PER_GF,
+        "FX1 - force x plate 1": 0.5 * log.load_gf * N_PER_GF,
+        "FX2 - force x plate 2": 0.5 * log.load_gf * N_PER_GF,
+        "Pz1 - position z sensor 1": 3.0 + 100.0 * log.position_m - 5.0,  # sample_lift rests at 5 cm
+        "Px4 - position x sensor 4": np.full(log.time_s.size, 12.0),
+    }
+    columns["GF"] = -(columns["FZ1 - force z plate 1"] + columns["FZ2 - force z plate 2"]) / 2
+    columns["LF"] = columns["FX1 - force x plate 1"] + columns["FX2 - force x plate 2"]
+    kin = np.column_stack([columns[name] for name in NAMES])
+    noise = np.array([0.0, 0.01, 0.01, 0.002, 0.01, 0.0, 0.01, 0.0])
+    return kin + rng.normal(0.0, 1.0, kin.shape) * noise
+
+
+def write_series(path, windows: list[dict]) -> None:
+    """A WS_P*_S*.mat as the dataset lays it out: a struct ws with win (a struct array) and names.kin."""
+    ws = {"win": [dict(w) for w in windows], "names": {"kin": np.array(NAMES, dtype=object)}}
+    scipy.io.savemat(path, {"ws": ws})
+
+
+def lift_window(lift: Lift, surface: str, seed: int, **fields) -> dict:
+    return {
+        "kin": kin_of(lift, seed),
+        "weight": WEIGHT_CODES[lift.weight_gf],
+        "surf": SURFACE_CODES[surface],
+        "weight_prev": -1,
+        "surf_prev": -1,
+        "trial_start_time": 100.0 + 10 * seed,
+        "LEDon": LED_ON_S,
+        "LEDoff": 2.6,
+        **fields,
+    }
+
+
+PLANTED = [(165.0, "sandpaper", 12.0), (330.0, "suede", 20.0), (660.0, "silk", 35.0), (330.0, "silk", 25.0)]
+
+
+@pytest.fixture
+def series(tmp_path):
+    lifts = [window_lift(weight, COF[surface], margin, 0.05 * k) for k, (weight, surface, margin) in enumerate(PLANTED)]
+    windows = [lift_window(lift, surface, k) for k, (lift, (_, surface, _)) in enumerate(zip(lifts, PLANTED))]
+    path = tmp_path / "WS_P3_S2.mat"
+    write_series(path, windows)
+    return path, lifts
+
+
+def dataset_liftoff_s(time_s: np.ndarray, height_cm: np.ndarray) -> float:
+    """Lift-off by the dataset's own definition (WEEG_FindEvents.m, ../shared/notes/grip-lift.md):
+    the first sample of the rising run where the object's vertical speed, a Savitzky-Golay
+    derivative (order 3, 31 samples) over the sample period, exceeds 1 cm/s."""
+    speed = savgol_filter(height_cm, 31, 3, deriv=1) / 0.002
+    above = np.flatnonzero(speed > 1.0)
+    return float(time_s[above[0]])
+
+
+def test_an_imported_series_is_a_trial_set_whose_margins_are_the_planted_ones(series, tmp_path):
+    path, lifts = series
+    result = import_way_eeg_gal([path], tmp_path / "set", COF)
+    assert result.trials == 4 and result.problems == ()
+    manifest = pd.read_csv(tmp_path / "set" / "trials.csv", comment="#")
+    assert manifest["weight_gf"].tolist() == [165.0, 330.0, 660.0, 330.0]
+    assert manifest["surface"].tolist() == ["sandpaper", "suede", "silk", "silk"]
+    assert manifest["cof"].tolist() == [1.0, 0.7, 0.35, 0.35]
+    assert manifest["subject"].unique().tolist() == ["P3"]
+    assert "measures no friction coefficient" in (tmp_path / "set" / "trials.csv").read_text().splitlines()[0]
+    trials = analyse_trial_set(tmp_path / "set").trials
+    assert trials["status"].tolist() == ["ok"] * 4, trials["reason"].tolist()
+    assert trials["liftoff_source"].tolist() == ["position"] * 4
+    for k, lift in enumerate(lifts):
+        # Truth: the lift-off written into the formulas (sample i of kin at 0.002 i s) and the
+        # planted margin. 0.01 N of noise is about 1 gf, 20 um on a height that leaves rest as
+        # (t - t0)^3 puts its onset a few ms off: within 2.5 of the stated errors and 8 ms.
+        error_s, stated_s = trials["liftoff_s"].iloc[k] - lift.liftoff_s, trials["liftoff_error_s"].iloc[k]
+        assert abs(error_s) <= min(max(2.5 * stated_s, 0.002), 0.008)
+        assert trials["sm_gf"].iloc[k] == pytest.approx(PLANTED[k][2], abs=2.5)
+
+
+def test_the_liftoff_precedes_the_datasets_own_definition_by_the_time_to_reach_1_cm_s(series, tmp_path):
+    """The dataset's lift-off (speed past 1 cm/s, its event code) comes after the object leaves
+    the table; by how much the noiseless analytic height says (its Savitzky-Golay speed on the
+    formula samples). smds's lift-off is the leaving itself."""
+    path, lifts = series
+    import_way_eeg_gal([path], tmp_path / "set", COF)
+    trials = analyse_trial_set(tmp_path / "set").trials
+    for k, lift in enumerate(lifts):
+        time_s = 0.002 * np.arange(1, 1501)
+        noiseless = 100.0 * lift.position(time_s)
+        theirs = dataset_liftoff_s(time_s, noiseless)
+        ours = trials["liftoff_s"].iloc[k]
+        assert 0.0 < theirs - lift.liftoff_s < 0.1  # 1 cm/s is reached after the leaving
+        assert ours < theirs and abs(ours - lift.liftoff_s) < 0.008
+
+
+def test_a_bad_window_or_file_is_its_own_problem_and_a_missing_cof_is_one_line(series, tmp_path):
+    path, lifts = series
+    bad = tmp_path / "WS_P4_S1.mat"
+    windows = [lift_window(lifts[0], "suede", 0), lift_window(lifts[1], "suede", 1, weight=3)]
+    write_series(bad, windows)
+    broken = tmp_path / "WS_P5_S1.mat"
+    broken.write_bytes(b"not a MAT file at all" * 20)
+    result = import_way_eeg_gal([path, bad, broken], tmp_path / "set", COF)
+    assert result.trials == 5
+    assert any("WS_P4_S1.mat, window 2: weight code 3 is none of the dataset's" in p for p in result.problems)
+    assert any("WS_P5_S1.mat" in p and "not a MAT file" in p for p in result.problems)
+    with pytest.raises(InputDataError, match="no friction coefficient given for surface 'silk'"):
+        import_way_eeg_gal([path], tmp_path / "set2", {"sandpaper": 1.0, "suede": 0.7})
+    assert not (tmp_path / "set2").exists()
+    with pytest.raises(InputDataError, match="'velvet' is no surface of the dataset"):
+        import_way_eeg_gal([path], tmp_path / "set3", {"velvet": 1.0})
+
+
+def test_a_series_without_a_needed_channel_names_it(tmp_path):
+    path = tmp_path / "WS_P1_S1.mat"
+    scipy.io.savemat(
+        path, {"ws": {"win": [{"kin": np.zeros((10, 2))}], "names": {"kin": np.array(["GF", "LF"], dtype=object)}}}
+    )
+    with pytest.raises(InputDataError, match="no lift window could be imported .*ws.names.kin has no channel 'FZ1"):
+        import_way_eeg_gal([path], tmp_path / "set", COF)
