@@ -257,3 +257,43 @@ def test_the_reference_is_the_last_sample_below_a_quarter_of_the_peak():
     force = np.array([0.0, 0.0, 0.0, 5.0, 30.0, 20.0, 30.0, 45.0, 80.0, 100.0, 90.0])
     assert reference_index(force, 3, force.size) == (5, 100.0)
     assert reference_index(np.zeros(8), 3, 8) == (-1, 0.0)  # a force that never rises
+
+
+def numeric_rate(force, grid: np.ndarray) -> np.ndarray:
+    """A formula force's rate on a fine grid by central differences (truth independent of smds)."""
+    return np.gradient(force(grid), grid)
+
+
+@pytest.mark.parametrize("kind", ["linear", "minjerk"])
+def test_peak_rates_are_the_loading_phases_and_the_preloads_its_own(kind):
+    """A fast preload (90 gf in 80 ms, a quarter sine: peak rate 90 pi / 2 / 0.08 = 1767 gf/s,
+    faster than the loading phase's) before the loading phase: the peak grip and load rates are
+    those between the load start and lift-off (the literature's loading-phase measure; the
+    contact transient would win otherwise), the preload's peak its own column. Truth: the
+    formulas' rates on a fine grid over each phase."""
+    trace = preloaded_trace(kind, 0.08, 0.1, 90.0)
+    result = analyse_log(sample(trace, 1000, trace.liftoff_s + 0.6, 0.0), 300.0, 0.55)
+
+    def grip(t):
+        return 0.5 * (trace.thumb.force(t) + trace.index.force(t))
+
+    loading = np.linspace(trace.load.onset_s, trace.liftoff_s, 20001)
+    preload = np.linspace(trace.thumb.onset_s, trace.load.onset_s, 20001)
+    loading_peak = float(np.max(numeric_rate(grip, loading)))
+    preload_peak = float(np.max(numeric_rate(grip, preload)))
+    assert preload_peak > 1.2 * loading_peak  # the case: a contact transient faster than the loading
+    assert result["peak_grip_rate_gfs"] == pytest.approx(loading_peak, rel=0.05)
+    assert trace.load.onset_s - 0.01 <= result["peak_grip_rate_time_s"] <= trace.liftoff_s
+    assert result["peak_load_rate_gfs"] == pytest.approx(float(np.max(trace.load.rate(loading))), rel=0.05)
+    assert result["peak_preload_grip_rate_gfs"] == pytest.approx(preload_peak, rel=0.10)
+
+
+def test_the_relative_margin_is_sm_over_the_grip_at_liftoff():
+    """Sm / F_n beside Sm% (eq. 7 divides by the slip force instead). Truth: the formulas' grip
+    at lift-off and W / (2 mu)."""
+    trace = event_trace("minjerk")
+    result = analyse_log(sample(trace, 1000, trace.liftoff_s + 0.6, 0.0), 300.0, 0.55)
+    grip = float(np.mean(trace.grip_at(trace.liftoff_s)))
+    slip = 300.0 / (2 * 0.55)
+    assert result["relative_sm_pct"] == pytest.approx(100.0 * (grip - slip) / grip, abs=0.05)
+    assert result["sm_pct"] == pytest.approx(100.0 * (grip - slip) / slip, abs=0.1)
