@@ -11,6 +11,7 @@ from .instrumented import Lift, sample_lift
 from .shapes import LOAD_KINDS, random_trace
 
 SOURCES = {"position": ("load", "position"), "load": ("load",), "base": ("base",)}
+SOURCES["acceleration"] = ("load", "acceleration")
 
 
 def lifts(seed: int, count: int, **choices):
@@ -25,11 +26,11 @@ def lifts(seed: int, count: int, **choices):
 
 # Tolerances: the position's onset fit (a hinge in (t - t0)^3 and ^4) leaves a shape bias of up
 # to 0.7 ms on these shapes without noise; the load's crossing follows a smooth rise to W.
-NOISELESS = {"position": (1.0e-3, 0.5), "load": (1.0e-4, 0.05)}
+NOISELESS = {"position": (1.0e-3, 0.5), "load": (1.0e-4, 0.05), "acceleration": (3.0e-4, 0.1)}
 
 
 @pytest.mark.parametrize("rate_hz", [500.0, 1000.0, 2000.0])
-@pytest.mark.parametrize("source", ["position", "load"])
+@pytest.mark.parametrize("source", ["position", "load", "acceleration"])
 def test_liftoff_without_a_base_cell_on_noiseless_lifts(source, rate_hz):
     within_s, within_gf = NOISELESS[source]
     for number, (trace, weight, cof) in enumerate(lifts(1, 8)):
@@ -41,18 +42,30 @@ def test_liftoff_without_a_base_cell_on_noiseless_lifts(source, rate_hz):
         assert result["sm_gf"] == pytest.approx(trace.extra["margin_gf"], abs=within_gf)
         # F_t at lift-off is W (the load reaches the weight there; read at the position's
         # lift-off, it is off by the load's rate times the timing error, 1 gf at most here).
-        assert result["ft_liftoff_gf"] == pytest.approx(weight, abs=1.5 if source == "position" else 0.05)
+        assert result["ft_liftoff_gf"] == pytest.approx(
+            weight, abs={"position": 1.5, "acceleration": 0.5}.get(source, 0.05)
+        )
 
 
-@pytest.mark.parametrize("source", ["position", "load"])
+@pytest.mark.parametrize("source", ["position", "load", "acceleration"])
 def test_liftoff_without_a_base_cell_under_noise(source):
-    """0.5 gf on every force, 20 um on the height, at 1 kHz: the lift-offs within a few ms, the
-    margins' median error under 0.6 gf, and none more than 4 gf (position) or 1.5 gf (load) off:
-    a height leaves its rest level as (t - t0)^3, so its onset is known to ms, and a timing error
-    moves the margin by the grip's rate less the load's over 2 mu (large where mu is small)."""
+    """0.5 gf on every force, 20 um on the height, 0.02 m/s^2 on the acceleration, at 1 kHz:
+    the lift-offs within a few ms, the margins' median error under 0.6 gf, and none more than
+    4 gf (position) or 1.5 gf (load, acceleration) off: a height leaves its rest level as
+    (t - t0)^3, so its onset is known to ms, and a timing error moves the margin by the grip's
+    rate less the load's over 2 mu (large where mu is small)."""
     time_errors, margin_errors = [], []
     for number, (trace, weight, cof) in enumerate(lifts(2, 16)):
-        log = sample_lift(Lift(trace), 1000.0, trace.liftoff_s + 0.8, 0.5, 2e-5, seed=number, channels=SOURCES[source])
+        log = sample_lift(
+            Lift(trace),
+            1000.0,
+            trace.liftoff_s + 0.8,
+            0.5,
+            2e-5,
+            seed=number,
+            acceleration_noise=0.02,
+            channels=SOURCES[source],
+        )
         result = analyse_log(log, weight, cof)
         assert result["status"] == "ok", result["reason"]
         time_errors.append(abs(result["liftoff_s"] - trace.liftoff_s))
