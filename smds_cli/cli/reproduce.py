@@ -8,8 +8,9 @@ from typing import Annotated
 import typer
 
 from smds_cli.cli.app import handle_errors
-from smds_cli.cli.console import GripChoice, PlotKind, consoles, progress_bar
+from smds_cli.cli.console import GripChoice, PlotKind, choices, consoles, progress_bar
 from smds_cli.errors import InputDataError
+from smds_cli.output.figure_files import DEFAULT_DPI, FigureFormat, FigureLook
 from smds_cli.paper.plot_command import draw
 from smds_cli.paper.reproduce import reproduce
 
@@ -45,6 +46,29 @@ SurfaceInputsOption = Annotated[
 ShownOutputOption = Annotated[
     str | None, typer.Option(help="surface/heatmap/loop/comparison: the output shown (default: Sm_s, or the only one).")
 ]
+
+
+FigureFormatChoice = choices("FigureFormatChoice", FigureFormat)
+DpiOption = Annotated[int, typer.Option(help="Resolution of a PNG (and of images inside an SVG or PDF).")]
+SizeOption = Annotated[
+    str | None, typer.Option(metavar="W,H", help="Figure size in inches, width,height (default: each kind's own).")
+]
+FormatOption = Annotated[
+    FigureFormatChoice | None,
+    typer.Option("--format", help="png, svg (text kept as text) or pdf (default: from --out's suffix)."),
+]
+
+
+def figure_size(text: str | None) -> tuple[float, float] | None:
+    """``--size W,H`` in inches, such as ``7,4.5``."""
+    if text is None:
+        return None
+    parts = [part.strip() for part in text.split(",")]
+    try:
+        width, height = (float(part) for part in parts)
+    except ValueError:
+        raise InputDataError(f"--size: expected a width and a height in inches, W,H, but got {text!r}") from None
+    return width, height
 
 
 def two_names(text: str, option: str) -> tuple[str, str]:
@@ -85,6 +109,9 @@ def plot(
     grip: Annotated[GripChoice | None, typer.Option(help="trial/margins: as smds analyze's (default mean).")] = None,
     inputs: SurfaceInputsOption = None,
     output: ShownOutputOption = None,
+    dpi: DpiOption = DEFAULT_DPI,
+    size: SizeOption = None,
+    file_format: FormatOption = None,
 ) -> None:
     """Draw one figure from a fuzzy system, a simulation CSV, a trial set or a benchmark run.
 
@@ -92,9 +119,17 @@ def plot(
     --inputs --output; loop: --fis --series --quantity --output; comparison: --fis --human
     --quantity --output; trial: --trials --trial-id; margins: --trials --weight-gf --cof;
     benchmark: --episodes; trial and margins also --baseline-s --hold-s --grip, as analyze's).
+    Every kind takes --dpi, --size and --format.
 
     Example: smds plot surface --fis paper --out surface.png
+
+    Example: smds plot loop --quantity sm_pct --size 3.5,2.6 --format svg --out fig13
     """
+    size_in = figure_size(size)
+    try:
+        look = FigureLook(dpi=dpi, size_in=size_in)
+    except InputDataError as error:  # the library's words, the command line's flags
+        raise InputDataError(f"--{error}") from None
     for path in draw(
         kind.value,
         out,
@@ -113,5 +148,7 @@ def plot(
         grip=None if grip is None else grip.value,
         inputs=None if inputs is None else two_names(inputs, "--inputs"),
         output=output,
+        look=look,
+        file_format=None if file_format is None else file_format.value,
     ):
         consoles.err.print(f"wrote {path}", markup=False)

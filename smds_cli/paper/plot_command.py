@@ -22,6 +22,7 @@ from smds_cli.errors import InputDataError, TrialRejected, brief_names, shown
 from smds_cli.files import write_together
 from smds_cli.fuzzy.loading import load_fis
 from smds_cli.output.benchmark_figures import plot_benchmark
+from smds_cli.output.figure_files import DEFAULT_LOOK, FigureLook, figure_path, write_figure
 from smds_cli.output.figures import (
     force_text,
     plot_closed_loop,
@@ -42,8 +43,6 @@ from smds_cli.user_tables import read_csv_table
 PlotKind = Literal["memberships", "surface", "heatmap", "loop", "comparison", "trial", "margins", "benchmark"]
 
 
-FIGURE_SUFFIXES = ("png", "svg", "pdf")
-
 ANALYSIS_OPTIONS = ("baseline_s", "hold_s", "grip")  # as smds analyze's, so a figure shows what it measured
 
 # The options each kind uses; giving another is an error, not silently ignored.
@@ -59,23 +58,22 @@ KIND_OPTIONS: dict[str, tuple[str, ...]] = {
 }
 
 
-def check_figure_path(path: Path) -> Path:
-    """A figure's file name: .png, .svg or .pdf (checked before any work)."""
-    if path.suffix.lower().lstrip(".") not in FIGURE_SUFFIXES:
-        raise InputDataError(f"{path}: expected a .png, .svg or .pdf file name")
-    return path
+def check_figure_path(path: Path, file_format: str | None = None) -> Path:
+    """A figure's file name: .png, .svg or .pdf, or given that suffix by ``file_format``
+    (checked before any work)."""
+    return figure_path(path, file_format)
 
 
-def save(ax, path: Path) -> Path:
+def save(ax, path: Path, look: FigureLook = DEFAULT_LOOK) -> Path:
     """Write the Axes' figure to ``path`` (format from the suffix), atomically."""
-    return save_all([(ax, path)])[0]
+    return save_all([(ax, path)], look)[0]
 
 
-def save_all(figures: list[tuple[object, Path]]) -> list[Path]:
+def save_all(figures: list[tuple[object, Path]], look: FigureLook = DEFAULT_LOOK) -> list[Path]:
     """Write several figures as one: all of them or, on any failure, none (the old files stay)."""
 
     def writer(ax, path: Path):
-        return lambda temporary: ax.figure.savefig(temporary, format=path.suffix.lower().lstrip("."), dpi=110)
+        return lambda temporary: write_figure(ax.figure, temporary, path.suffix.lower().lstrip("."), look)
 
     for _, path in figures:
         check_figure_path(path)
@@ -202,12 +200,15 @@ def draw(
     grip: str | None = None,
     inputs: tuple[str, str] | None = None,
     output: str | None = None,
+    look: FigureLook = DEFAULT_LOOK,
+    file_format: str | None = None,
 ) -> list[Path]:
     """Draw ``kind`` and write it to ``out``; memberships of every variable go to one file each,
     written together (all or none). Options the kind does not use must be None (KIND_OPTIONS);
     ``fis`` defaults to ``paper``, ``quantity`` to ``sm_gf``, a surface's ``inputs`` to the
     system's first two and its ``output`` to Sm_s or the only one, and the trial analysis's
-    options to smds analyze's defaults."""
+    options to smds analyze's defaults. ``look`` sets every kind's resolution and size, and
+    ``file_format`` its format (``out`` without a suffix gets it; another suffix is an error)."""
     given = dict(fis=fis, variable=variable, series=series, quantity=quantity, human=human, trials=trials,
                  trial_id=trial_id, weight_gf=weight_gf, cof=cof, episodes=episodes, baseline_s=baseline_s,
                  hold_s=hold_s, grip=grip, inputs=inputs, output=output)  # fmt: skip
@@ -221,10 +222,11 @@ def draw(
     analysis = AnalysisOptions(**{name: given[name] for name in ANALYSIS_OPTIONS if given[name] is not None})
     rest = {name: value for name, value in given.items() if name not in ANALYSIS_OPTIONS}
     defaults = {"fis": fis or "paper", "quantity": quantity or "sm_gf", "analysis": analysis}
-    return _draw(kind, check_figure_path(Path(out)), **{**rest, **defaults})
+    target = check_figure_path(Path(out), file_format)
+    return save_all(_draw(kind, target, **{**rest, **defaults}), look)
 
 
-def _memberships(system, variable: str | None, out: Path) -> list[Path]:
+def _memberships(system, variable: str | None, out: Path) -> list[tuple[object, Path]]:
     """Every variable's sets (or the one named), one file each, all drawn before any is written."""
     everything = system.inputs + system.outputs
     chosen = [k for k, v in enumerate(everything) if variable in (None, v.name)]
@@ -233,28 +235,28 @@ def _memberships(system, variable: str | None, out: Path) -> list[Path]:
         raise InputDataError(f"no variable {shown(variable)} in {system.name} (it has {names})")
     names = tuple(v.name for v in system.inputs)
     if len(chosen) == 1:
-        return [save(plot_memberships(everything[chosen[0]], input_names=names), out)]
+        return [(plot_memberships(everything[chosen[0]], input_names=names), out)]
     stems = file_stems([v.name for v in everything])
-    drawn = [(plot_memberships(everything[k], input_names=names), out.with_name(f"{out.stem}_{stems[k]}{out.suffix}"))
-             for k in chosen]  # fmt: skip
-    return save_all(drawn)
+    return [(plot_memberships(everything[k], input_names=names), out.with_name(f"{out.stem}_{stems[k]}{out.suffix}"))
+            for k in chosen]  # fmt: skip
 
 
 def _draw(kind: str, out: Path, fis: str, variable, series, quantity: str, human, trials, trial_id, weight_gf, cof,
-          episodes, analysis: AnalysisOptions, inputs, output) -> list[Path]:  # fmt: skip
+          episodes, analysis: AnalysisOptions, inputs, output) -> list[tuple[object, Path]]:  # fmt: skip
+    """The figures of ``kind``, each with the file it goes to (nothing written yet)."""
     if kind == "memberships":
         return _memberships(load_fis(fis), variable, out)
     if kind in ("surface", "heatmap"):
-        return [save(plot_control_surface(load_fis(fis), style=kind, inputs=inputs, output=output), out)]
+        return [(plot_control_surface(load_fis(fis), style=kind, inputs=inputs, output=output), out)]
     if kind == "loop":
-        return [save(plot_closed_loop(_series(series, fis, output), quantity), out)]
+        return [(plot_closed_loop(_series(series, fis, output), quantity), out)]
     if kind == "comparison":
         table = read_human_table(human if human is not None else dataset_path("paper", "human_optimum.csv"))
-        return [save(plot_comparison(compare(load_fis(fis), table, output).points, quantity), out)]
+        return [(plot_comparison(compare(load_fis(fis), table, output).points, quantity), out)]
     if kind == "trial":
-        return [save(_trial_figure(trials, trial_id, analysis), out)]
+        return [(_trial_figure(trials, trial_id, analysis), out)]
     if kind == "benchmark":
         summary, groups, shown = _benchmark(episodes)
-        return [save(plot_benchmark(summary, groups, shown)[0], out)]
+        return [(plot_benchmark(summary, groups, shown)[0], out)]
     margins, title = _margins(trials, weight_gf, cof, analysis)
-    return [save(plot_margin_distribution(margins, title=title), out)]
+    return [(plot_margin_distribution(margins, title=title), out)]

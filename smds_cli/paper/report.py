@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from smds_cli.files import atomic_path, write_csv_atomic
+from smds_cli.output.figure_files import write_figure
 from smds_cli.output.tables import display
 from smds_cli.trials.margins import round_half_away
 
@@ -97,9 +98,7 @@ def save_figure(ax, out: Path, name: str, report: Report, svg: bool) -> None:
     figure = ax.figure
     for suffix in ("png", "svg") if svg else ("png",):
         with atomic_path(out / "figures" / f"{name}.{suffix}") as temporary:
-            figure.savefig(
-                temporary, format=suffix, dpi=110, metadata={"Software": None} if suffix == "png" else {"Date": None}
-            )
+            write_figure(figure, temporary, suffix)  # 110 dpi, each figure's own size; SVG text kept as text
         report.files.append(f"figures/{name}.{suffix}")
 
 
