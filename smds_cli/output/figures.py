@@ -8,8 +8,8 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from smds_cli.errors import InputDataError, brief_names
-from smds_cli.fuzzy.membership import SUGENO_SHAPES
-from smds_cli.fuzzy.system import FuzzySystem, Variable
+from smds_cli.fuzzy.system import FuzzySystem
+from smds_cli.output.set_figures import plot_memberships as plot_memberships  # one import for every figure
 from smds_cli.trials.logs import TrialLog
 from smds_cli.trials.margins import lowest_weighted_average, round_half_away
 from smds_cli.trials.trial import TrialMeasures
@@ -20,78 +20,6 @@ def _axes(ax, projection: str | None = None, size=(6.4, 4.0)):
     if ax is not None:
         return ax
     return Figure(figsize=size, layout="constrained").add_subplot(projection=projection)
-
-
-LABEL_GAP = 0.06  # share of the range two set names need side by side; closer ones stand upright
-
-
-def plot_memberships(variable: Variable, ax=None, points: int = 601, input_names: tuple[str, ...] = ()):
-    """A variable's sets over its range with their names (Figures 7-9). Names of sets closer
-    than the text needs (a designed system's output spikes) are written upright, not overlapped.
-    A Sugeno output has no membership curves: its constant levels are drawn as spikes of height
-    1 (what each rule adds at full strength) and its linear ones written out (``input_names``
-    name their coefficients)."""
-    ax = _axes(ax)
-    if variable.terms and all(term.shape in SUGENO_SHAPES for term in variable.terms):
-        return _plot_sugeno_output(variable, ax, input_names)
-    low, high = variable.range
-    x = np.linspace(low, high, points)
-    inset = 0.03 * (high - low)  # keep labels of sets peaking at an end inside the axes
-    labels = []
-    for term in variable.terms:
-        mu = term.membership(x)
-        (line,) = ax.plot(x, mu, linewidth=1.8)
-        core = x[mu >= mu.max() - 1e-12] if mu.max() > 0 else x[:1]
-        labels.append((float(np.clip((core[0] + core[-1]) / 2.0, low + inset, high - inset)), term.name, line))
-    positions = np.sort([position for position, _, _ in labels])
-    upright = positions.size > 1 and float(np.diff(positions).min()) < LABEL_GAP * (high - low)
-    style = {"rotation": 90, "fontsize": 7} if upright else {"fontsize": 9}
-    for position, name, line in labels:
-        ax.annotate(name, (position, 1.02), ha="center", va="bottom", color=line.get_color(), **style)
-    unit = f" ({variable.unit})" if variable.unit else ""
-    ax.set_xlabel(f"{variable.name}{unit}")
-    ax.set_ylabel("Degree of membership")
-    ax.set_xlim(low, high)
-    ax.set_ylim(0, 1.4 if upright else 1.12)
-    ax.set_title(f"Membership functions of {variable.name}")
-    return ax
-
-
-MAX_LISTED_TERMS = 12  # linear output levels written out on a Sugeno output's figure
-
-
-def _linear_text(term, input_names: tuple[str, ...]) -> str:
-    *slopes, constant = term.params
-    names = input_names if len(input_names) == len(slopes) else [f"x{k + 1}" for k in range(len(slopes))]
-    parts = [f"{a:.4g} {name}" for a, name in zip(slopes, names) if a != 0][:4]
-    more = " + ..." if sum(a != 0 for a in slopes) > 4 else ""
-    return f"{term.name} = " + " + ".join(parts + [f"{constant:.4g}"]) + more
-
-
-def _plot_sugeno_output(variable: Variable, ax, input_names: tuple[str, ...]):
-    """A Sugeno output: constants as spikes at their level, linear levels listed in a note."""
-    constants = [t for t in variable.terms if t.shape == "constant"]
-    linear = [t for t in variable.terms if t.shape == "linear"]
-    levels = [t.params[0] for t in constants]
-    low, high = min([*levels, *variable.range]), max([*levels, *variable.range])
-    pad = 0.05 * (high - low) if high > low else 1.0
-    if constants:
-        ax.vlines(levels, 0, 1, linewidth=2.0)
-        ax.plot(levels, np.ones(len(levels)), "o")
-        for term in constants:
-            ax.annotate(term.name, (term.params[0], 1.03), ha="center", va="bottom", fontsize=8)
-    if linear:
-        listed = [_linear_text(t, input_names) for t in linear[:MAX_LISTED_TERMS]]
-        if len(linear) > MAX_LISTED_TERMS:
-            listed.append(f"... {len(linear) - MAX_LISTED_TERMS} more")
-        ax.text(0.02, 0.95, "linear levels:\n" + "\n".join(listed), transform=ax.transAxes, va="top", fontsize=7)
-    unit = f" ({variable.unit})" if variable.unit else ""
-    ax.set_xlabel(f"{variable.name}{unit}")
-    ax.set_ylabel("Degree (a constant level is a spike)")
-    ax.set_xlim(low - pad, high + pad)
-    ax.set_ylim(0, 1.3)
-    ax.set_title(f"Sugeno output {variable.name}: its levels (a Sugeno output has no membership functions)", fontsize=9)
-    return ax
 
 
 def _output_index(system: FuzzySystem, output: str | None) -> int:
