@@ -71,6 +71,15 @@ def figure_size(text: str | None) -> tuple[float, float] | None:
     return width, height
 
 
+def figure_look(dpi: int, size: str | None) -> FigureLook:
+    """How the figure is written, from --dpi and --size (the library's words become the flags)."""
+    size_in = figure_size(size)
+    try:
+        return FigureLook(dpi=dpi, size_in=size_in)
+    except InputDataError as error:
+        raise InputDataError(f"--{error}") from None
+
+
 def two_names(text: str, option: str) -> tuple[str, str]:
     """Two comma-separated names from an option, such as ``Ft_s,Fn_s``."""
     names = tuple(name.strip() for name in text.split(","))
@@ -125,30 +134,10 @@ def plot(
 
     Example: smds plot loop --quantity sm_pct --size 3.5,2.6 --format svg --out fig13
     """
-    size_in = figure_size(size)
-    try:
-        look = FigureLook(dpi=dpi, size_in=size_in)
-    except InputDataError as error:  # the library's words, the command line's flags
-        raise InputDataError(f"--{error}") from None
-    for path in draw(
-        kind.value,
-        out,
-        fis=fis,
-        variable=variable,
-        series=series,
-        quantity=quantity,
-        human=human,
-        trials=trials,
-        trial_id=trial_id,
-        weight_gf=weight_gf,
-        cof=cof,
-        episodes=episodes,
-        baseline_s=baseline_s,
-        hold_s=hold_s,
-        grip=None if grip is None else grip.value,
-        inputs=None if inputs is None else two_names(inputs, "--inputs"),
-        output=output,
-        look=look,
-        file_format=None if file_format is None else file_format.value,
-    ):
+    written = draw(kind.value, out, fis=fis, variable=variable, series=series, quantity=quantity, human=human,
+                   trials=trials, trial_id=trial_id, weight_gf=weight_gf, cof=cof, episodes=episodes,
+                   baseline_s=baseline_s, hold_s=hold_s, grip=None if grip is None else grip.value,
+                   inputs=None if inputs is None else two_names(inputs, "--inputs"), output=output,
+                   look=figure_look(dpi, size), file_format=None if file_format is None else file_format.value)  # fmt: skip
+    for path in written:
         consoles.err.print(f"wrote {path}", markup=False)
