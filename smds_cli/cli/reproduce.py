@@ -138,6 +138,7 @@ def plot(
                    trials=trials, trial_id=trial_id, weight_gf=weight_gf, cof=cof, episodes=episodes,
                    baseline_s=baseline_s, hold_s=hold_s, grip=None if grip is None else grip.value,
                    inputs=None if inputs is None else two_names(inputs, "--inputs"), output=output,
-                   look=figure_look(dpi, size), file_format=None if file_format is None else file_format.value)  # fmt: skip
+                   look=figure_look(dpi, size),
+                   file_format=None if file_format is None else file_format.value)  # fmt: skip
     for path in written:
         consoles.err.print(f"wrote {path}", markup=False)
