@@ -44,7 +44,11 @@ SurfaceInputsOption = Annotated[
     typer.Option(help="surface/heatmap: the two inputs across, A,B (default: the first two; others at mid-range)."),
 ]
 ShownOutputOption = Annotated[
-    str | None, typer.Option(help="surface/heatmap/loop/comparison: the output shown (default: Sm_s, or the only one).")
+    str | None,
+    typer.Option(
+        help="The output shown: surface/heatmap default to every output, one panel each; loop/comparison to Sm_s, "
+        "or the only one."
+    ),
 ]
 
 

@@ -98,11 +98,36 @@ def plot_control_surface(
     note = (
         f"\n(the other {held} input{'s' if held > 1 else ''} at the middle of {'their' if held > 1 else 'its'} range)"
     )
+    named = f": {shown.name}" if len(system.outputs) > 1 else ""  # which of its outputs this is
     if held:
-        ax.set_title(f"Control surface of {system.name}{note}", fontsize=10)
+        ax.set_title(f"Control surface of {system.name}{named}{note}", fontsize=10)
     else:
-        ax.set_title(f"Control surface of {system.name}")
+        ax.set_title(f"Control surface of {system.name}{named}")
     return ax
+
+
+MAX_SURFACE_PANELS = 6  # outputs one figure shows side by side; more must be named one at a time
+
+
+def plot_every_output(
+    system: FuzzySystem, style: str = "surface", resolution: int = 41, inputs: tuple[str, str] | None = None
+) -> list:
+    """The control surface of every output of ``system``, one panel each on one figure (at
+    most MAX_SURFACE_PANELS, three to a row); returns the panels' Axes."""
+    count = len(system.outputs)
+    if count > MAX_SURFACE_PANELS:
+        raise InputDataError(
+            f"fuzzy system {system.name!r} has {count} outputs ({brief_names([v.name for v in system.outputs])}): "
+            f"a figure shows at most {MAX_SURFACE_PANELS} side by side, so name one"
+        )
+    columns = min(count, 3)
+    rows = -(-count // columns)
+    figure = Figure(figsize=(5.4 * columns, (5.0 if style == "surface" else 4.0) * rows), layout="constrained")
+    projection = "3d" if style == "surface" else None
+    panels = [figure.add_subplot(rows, columns, k + 1, projection=projection) for k in range(count)]
+    for ax, variable in zip(panels, system.outputs):
+        plot_control_surface(system, ax, style, resolution, inputs, variable.name)
+    return panels
 
 
 PCT_AXIS_TOP = 30.0  # Figure 13's main axis: the 5-20 % the loop settles in, not its first steps

@@ -28,6 +28,7 @@ from smds_cli.output.figures import (
     plot_closed_loop,
     plot_comparison,
     plot_control_surface,
+    plot_every_output,
     plot_margin_distribution,
     plot_memberships,
     plot_trial,
@@ -206,7 +207,8 @@ def draw(
     """Draw ``kind`` and write it to ``out``; memberships of every variable go to one file each,
     written together (all or none). Options the kind does not use must be None (KIND_OPTIONS);
     ``fis`` defaults to ``paper``, ``quantity`` to ``sm_gf``, a surface's ``inputs`` to the
-    system's first two and its ``output`` to Sm_s or the only one, and the trial analysis's
+    system's first two and its ``output`` to every output of a system of several (one panel
+    each; a loop's and a comparison's to Sm_s or the only one), and the trial analysis's
     options to smds analyze's defaults. ``look`` sets every kind's resolution and size, and
     ``file_format`` its format (``out`` without a suffix gets it; another suffix is an error)."""
     given = dict(fis=fis, variable=variable, series=series, quantity=quantity, human=human, trials=trials,
@@ -247,7 +249,10 @@ def _draw(kind: str, out: Path, fis: str, variable, series, quantity: str, human
     if kind == "memberships":
         return _memberships(load_fis(fis), variable, out)
     if kind in ("surface", "heatmap"):
-        return [(plot_control_surface(load_fis(fis), style=kind, inputs=inputs, output=output), out)]
+        system = load_fis(fis)
+        if output is None and len(system.outputs) > 1:  # every output, one panel each
+            return [(plot_every_output(system, style=kind, inputs=inputs)[0], out)]
+        return [(plot_control_surface(system, style=kind, inputs=inputs, output=output), out)]
     if kind == "loop":
         return [(plot_closed_loop(_series(series, fis, output), quantity), out)]
     if kind == "comparison":

@@ -59,7 +59,7 @@ SYSTEM_CASES = [
     ("ten_inputs.json", ("plot", "heatmap", "--inputs", "x3,x77"), "error: but got x3, x77 (its inputs: x0, x1,"),
     ("ten_inputs.json", ("plot", "heatmap", "--inputs", "x3"), "error: --inputs: expected two input names"),
     ("sugeno_constant_and_linear.json", ("plot", "memberships"), "files: o_x.png, o_y.png"),
-    ("two_outputs_no_sm_s.json", ("plot", "surface"), "error: several outputs and none named Sm_s"),
+    ("two_outputs_no_sm_s.json", ("plot", "surface"), "files: o.png"),  # every output, one panel each
     ("two_outputs_no_sm_s.json", ("plot", "surface", "--output", "second"), "files: o.png"),
     ("two_outputs_no_sm_s.json", ("plot", "surface", "--output", "third"), "error: no output named 'third'"),
     ("two_outputs_no_sm_s.json", ("simulate",), "error: expected an output named Sm_s"),

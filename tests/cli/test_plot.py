@@ -2,6 +2,7 @@
 kept as <text> elements a journal's editor can change (matplotlib's svg.fonttype none)."""
 
 import xml.etree.ElementTree as ElementTree
+from pathlib import Path
 
 import matplotlib.image
 import pytest
@@ -72,3 +73,17 @@ def test_bad_file_options_are_one_line(run, tmp_path, option, message):
     result = run("plot", "surface", *option, "--out", tmp_path / "s.png")
     assert result.exit_code == 1 and result.stderr == message + "\n"
     assert not (tmp_path / "s.png").exists()
+
+
+def test_a_surface_of_two_outputs_shows_both(run, tmp_path):
+    # The issue's case: a two-output system's surface showed only one of its outputs.
+    system = Path(__file__).parents[1] / "data" / "hostile" / "systems" / "two_outputs_no_sm_s.json"
+    out = tmp_path / "two.svg"
+    result = run("plot", "heatmap", "--fis", system, "--out", out)
+    assert result.exit_code == 0, result.output
+    texts = ["".join(element.itertext()) for element in ElementTree.parse(out).getroot().iter(f"{SVG}text")]
+    assert "Control surface of two: first" in texts and "Control surface of two: second" in texts
+    one = tmp_path / "one.svg"
+    assert run("plot", "heatmap", "--fis", system, "--output", "second", "--out", one).exit_code == 0
+    texts = ["".join(element.itertext()) for element in ElementTree.parse(one).getroot().iter(f"{SVG}text")]
+    assert "Control surface of two: second" in texts and "Control surface of two: first" not in texts

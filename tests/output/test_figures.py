@@ -221,3 +221,27 @@ def test_a_sugeno_output_shows_its_levels():
     assert stems.get_segments()[0].tolist() == [[2.0, 0.0], [2.0, 1.0]]  # a spike at the constant 2
     assert "has no membership functions" in ax.get_title()
     rendered(ax)
+
+
+def test_every_output_of_a_system_of_several_is_a_panel():
+    # Truth: each heat map's values are the system's own evaluation of that output, by name,
+    # at the grid's points (x0 across, x1 up).
+    system = _system(2, ("first", "second", "third"))
+    panels = figures.plot_every_output(system, style="heatmap", resolution=5)
+    assert len({ax.figure for ax in panels}) == 1 and len(panels) == 3
+    grid = np.meshgrid(np.linspace(0, 10, 5), np.linspace(0, 10, 5))
+    expected = system.evaluate(np.column_stack([a.ravel() for a in grid]))
+    for k, ax in enumerate(panels):
+        (mesh,) = ax.collections
+        np.testing.assert_array_equal(np.asarray(mesh.get_array()).ravel(), expected[:, k])
+        assert ax.get_title() == f"Control surface of s: {system.outputs[k].name}"
+    surfaces = figures.plot_every_output(system, resolution=5)
+    assert [ax.name for ax in surfaces] == ["3d"] * 3
+    rendered(surfaces[0])
+
+
+def test_more_outputs_than_a_figure_holds_must_be_named():
+    from smds_cli.errors import InputDataError
+
+    with pytest.raises(InputDataError, match="has 7 outputs .*: a figure shows at most 6 side by side, so name one"):
+        figures.plot_every_output(_system(2, tuple(f"y{k}" for k in range(7))))
