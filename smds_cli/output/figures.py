@@ -137,33 +137,43 @@ def plot_closed_loop(series: pd.DataFrame, quantity: str = "sm_gf", ax=None):
     """Sm_s (Figure 12) or Sm% (Figure 13) against time in the closed loop, one line per CoF.
 
     Sm% starts near 106 % (a 20 gf grip adding a 21 gf margin), which would squash the range
-    that matters; the main axis stops at 30 %, says so, and an inset shows the whole curves.
+    that matters; the main axis stops at 30 %, says so, and a panel beside it (an inset when
+    ``ax`` is given) shows the whole curves. Returns the main Axes.
     """
-    ax = _axes(ax, size=(7.0, 4.8))
     shown = series.dropna(subset=[quantity])
+    clipped = quantity == "sm_pct" and not shown.empty and shown[quantity].max() > PCT_AXIS_TOP
+    whole = None
+    if ax is None and clipped:
+        figure = Figure(figsize=(10.0, 4.8), layout="constrained")
+        ax, whole = figure.subplots(1, 2, width_ratios=[2.2, 1.0])
+    ax = _axes(ax, size=(7.0, 4.8))
     for cof, run in shown.groupby("cof", sort=False):
         ax.plot(run["time_s"], run[quantity], linewidth=1.5, label=f"CoF {cof:g}")
     ax.set_xlabel("Time (s)")
     ax.set_ylabel("Sm_s (gf)" if quantity == "sm_gf" else "Sm (%)")
     ax.set_title("Sm_s derivation in the closed loop" if quantity == "sm_gf" else "Sm% derivation in the closed loop")
     ax.grid(alpha=0.3)
-    if quantity == "sm_pct" and not shown.empty and shown[quantity].max() > PCT_AXIS_TOP:
-        _clip_with_inset(ax, shown, quantity)
+    if clipped:
+        ax.set_ylim(0, PCT_AXIS_TOP)
+        ax.set_title(f"Sm% derivation in the closed loop (axis clipped at {PCT_AXIS_TOP:g} %)")
+        _whole_range(whole if whole is not None else ax.inset_axes([0.55, 0.45, 0.43, 0.45]), shown, quantity)
     ax.legend(fontsize=8, ncol=5, frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.13))
     return ax
 
 
-def _clip_with_inset(ax, shown: pd.DataFrame, quantity: str) -> None:
-    """Stop the main axis at PCT_AXIS_TOP, note it, and draw the full range in an inset."""
-    highest = float(shown[quantity].max())
-    ax.set_ylim(0, PCT_AXIS_TOP)
-    inset = ax.inset_axes([0.6, 0.5, 0.38, 0.38])
+def _whole_range(ax, shown: pd.DataFrame, quantity: str) -> None:
+    """The curves over their whole range, in the main axis's colours, the clipped band shaded."""
     for _, run in shown.groupby("cof", sort=False):
-        inset.plot(run["time_s"], run[quantity], linewidth=1.0)
-    inset.set_ylim(0, highest * 1.05)
-    inset.set_title(f"the whole range (main axis clipped at {PCT_AXIS_TOP:g} %)", fontsize=7)
-    inset.tick_params(labelsize=7)
-    inset.grid(alpha=0.3)
+        ax.plot(run["time_s"], run[quantity], linewidth=1.2)
+    ax.set_ylim(0, float(shown[quantity].max()) * 1.05)
+    ax.axhspan(0, PCT_AXIS_TOP, color="0.5", alpha=0.12, linewidth=0)
+    ax.text(0.97, PCT_AXIS_TOP, f"main axis: 0-{PCT_AXIS_TOP:g} %", transform=ax.get_yaxis_transform(),
+            ha="right", va="bottom", fontsize=8, color="0.3")  # fmt: skip
+    ax.set_title("The whole range", fontsize=10)
+    ax.set_xlabel("Time (s)", fontsize=9)
+    ax.set_ylabel("Sm (%)", fontsize=9)
+    ax.tick_params(labelsize=8)
+    ax.grid(alpha=0.3)
 
 
 def plot_comparison(points: pd.DataFrame, quantity: str = "sm_gf", ax=None):

@@ -5,6 +5,7 @@ import io
 import matplotlib.image
 import numpy as np
 import pytest
+from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from smds_cli.control.closed_loop import simulate_grasp
@@ -131,10 +132,15 @@ def test_plot_bad_suffix(tmp_path):
 def test_figure13_axis_stops_at_30_percent_and_an_inset_shows_the_rest(paper_system):
     series = simulate_grasp(paper_system, [0.21])  # its first step is 106 % (Table 6)
     ax = figures.plot_closed_loop(series, "sm_pct")
-    assert ax.get_ylim() == (0.0, 30.0)
-    (inset,) = ax.child_axes
-    assert inset.get_ylim()[1] > 106 and "clipped at 30 %" in inset.get_title()
-    assert not figures.plot_closed_loop(series, "sm_gf").child_axes
+    assert ax.get_ylim() == (0.0, 30.0) and "clipped at 30 %" in ax.get_title()
+    main, whole = ax.figure.axes  # the whole range a panel of its own, its labels as large as the main's
+    assert main is ax and whole.get_ylim()[1] > 106 and whole.get_title() == "The whole range"
+    assert [line.get_color() for line in whole.lines] == [line.get_color() for line in ax.lines]
+    assert min(label.get_fontsize() for label in whole.get_yticklabels()) >= 8
+    assert len(figures.plot_closed_loop(series, "sm_gf").figure.axes) == 1
+    rendered(ax)
+    given = Figure().add_subplot()  # on Axes given, an inset
+    assert figures.plot_closed_loop(series, "sm_pct", ax=given).child_axes[0].get_title() == "The whole range"
 
 
 def test_margins_fewer_than_the_lowest_count_say_all_are_averaged():
