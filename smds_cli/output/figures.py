@@ -3,6 +3,8 @@ axes when None) and returns the Axes; none shows or saves anything (Figures 7-16
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
@@ -241,7 +243,7 @@ def _trial_rates_and_hold(ax, measures: TrialMeasures) -> None:
             ax.plot([start, end], [hold, hold], color="tab:purple", linewidth=2.5, label=label)
 
 
-OFF_SCALE = 5.0  # a slip force past this many times the largest reading is named, not drawn
+OFF_SCALE = 1.3  # a slip force past this many times the largest reading is named, not drawn (axes fit the data)
 
 
 def _trial_margin(ax, measures: TrialMeasures) -> None:
@@ -250,7 +252,8 @@ def _trial_margin(ax, measures: TrialMeasures) -> None:
     ax.axvline(liftoff_s, color="black", linestyle="--", linewidth=1.0, label=f"lift-off {liftoff_s:.3f} s")
     forces = measures.forces
     highest = max(float(np.max(forces.thumb_gf)), float(np.max(forces.index_gf)), float(np.max(forces.load_gf)), 1.0)
-    # A slip force far above every reading (a CoF typed as 1e-300) would squash the traces flat.
+    # A slip force well above every reading (cells saturated low, a CoF typed as 1e-300) would stretch
+    # the axis away from the traces (a saturated trial's readings stop at the limit): named instead.
     on_scale = measures.slip_gf <= OFF_SCALE * highest
     ax.axhline(
         measures.slip_gf if on_scale else np.nan,
@@ -282,12 +285,15 @@ def _trial_margin(ax, measures: TrialMeasures) -> None:
         )
 
 
-def plot_trial(log: TrialLog, measures: TrialMeasures | None = None, ax=None, title: str | None = None):
+def plot_trial(
+    log: TrialLog, measures: TrialMeasures | None = None, ax=None, title: str | None = None, note: str | None = None
+):
     """A trial's forces: both digits' grip (the index dashed, so neither hides the other) and the
     load the fingers carry, tared; with ``measures`` the contacts, load start, the peak grip and
     load rates, lift-off, the slip force W / (2 mu), F_nm at lift-off and the margin Sm between
     them, and the static hold with its grip. Without (a trial the
-    analysis rejects) the raw readings, grips and base."""
+    analysis rejects) the raw readings, grips and base. ``note`` (a rejection's or a warning's
+    reason) goes in a box below the axes, not into the title."""
     ax = _axes(ax, size=(10.5, 4.5))
     if measures is None:
         ax.plot(log.time_s, log.grip_thumb_gf, label="grip, thumb", linewidth=1.4)
@@ -304,9 +310,19 @@ def plot_trial(log: TrialLog, measures: TrialMeasures | None = None, ax=None, ti
     ax.set_xlabel("Time (s)")
     ax.set_ylabel("Force (gf)")
     ax.set_title(title or "Grip-lift trial", fontsize=9)
+    if note:
+        _note_below(ax, note)
     ax.legend(fontsize=7, frameon=False, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # beside, not over, the lines
     ax.grid(alpha=0.3)
     return ax
+
+
+def _note_below(ax, note: str) -> None:
+    """A note in a box under the x label, wrapped to the axes' width."""
+    columns = max(40, int(ax.figure.get_figwidth() * 0.62 * 72 / 7 / 0.6))  # 7 pt characters across the axes
+    ax.annotate("\n".join(textwrap.wrap(note, columns)), xy=(0.0, 0.0), xycoords=("axes fraction", ax.xaxis.label),
+                xytext=(0, -6), textcoords="offset points", ha="left", va="top", fontsize=7,
+                bbox={"boxstyle": "round,pad=0.4", "facecolor": "0.96", "edgecolor": "0.7"})  # fmt: skip
 
 
 def plot_margin_distribution(margins_gf: np.ndarray, lowest: int = 14, ax=None, title: str | None = None):

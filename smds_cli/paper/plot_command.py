@@ -4,7 +4,6 @@ draw it with :mod:`smds_cli.output.figures` and write it to a file."""
 from __future__ import annotations
 
 import re
-import textwrap
 from collections import Counter
 from pathlib import Path
 from typing import Literal
@@ -157,7 +156,8 @@ def _benchmark(episodes: Path | None) -> tuple[pd.DataFrame, pd.DataFrame, list[
 
 def _trial_figure(trials: Path | None, trial_id: str | None, options: AnalysisOptions):
     """One trial drawn with its events and margin, or, if the analysis rejects it, its raw
-    readings with the reason in the title (a log that cannot be read is a one-line error)."""
+    readings; the status in the title, a reason in a note below the axes (a log that cannot be
+    read is a one-line error)."""
     folder = Path(trials) if trials is not None else dataset_path("demo")
     manifest = read_manifest(folder)
     table = manifest.table
@@ -173,14 +173,12 @@ def _trial_figure(trials: Path | None, trial_id: str | None, options: AnalysisOp
         raise InputDataError(f"{folder}: trial {row['trial_id']}: {rejected.status}: {rejected.reason}") from None
     try:
         measures = measure_trial(log, row["weight_gf"], row["cof"], options)
-    except TrialRejected as rejected:
-        title = f"Trial {row['trial_id']}: {rejected.status}: {rejected.reason}"
-        return plot_trial(log, None, title="\n".join(textwrap.wrap(title, 95)))
+    except TrialRejected as rejected:  # the status in the title, the reason in a note below the axes
+        return plot_trial(log, None, title=f"Trial {row['trial_id']}: {rejected.status}", note=rejected.reason)
     values = measures.values
-    heading = f"Trial {row['trial_id']}: {values['status']}, Sm = {force_text(values['sm_gf'])} gf at lift-off"
-    if values["reason"]:
-        heading += f": {values['reason']}"
-    return plot_trial(log, measures, title="\n".join(textwrap.wrap(heading, 95)))
+    margin = f"Sm = {force_text(values['sm_gf'])} gf at lift-off" if np.isfinite(values["sm_gf"]) else "no margin"
+    title = f"Trial {row['trial_id']}: {values['status']}, {margin}"
+    return plot_trial(log, measures, title=title, note=values["reason"] or None)
 
 
 def draw(

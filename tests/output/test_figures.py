@@ -251,3 +251,35 @@ def test_more_outputs_than_a_figure_holds_must_be_named():
 
     with pytest.raises(InputDataError, match="has 7 outputs .*: a figure shows at most 6 side by side, so name one"):
         figures.plot_every_output(_system(2, tuple(f"y{k}" for k in range(7))))
+
+
+def test_a_saturated_trial_keeps_its_axis_on_the_readings():
+    # The hostile corpus's index_saturated.csv read at CoF 0.2: the slip force W / (2 mu) is
+    # 300 / 0.4 = 750 gf, far above the highest reading (the thumb's 468.3 gf in the file); the
+    # axis stays on the readings and the legend names the slip force instead of drawing it.
+    from smds_cli.trials.trial import AnalysisOptions
+
+    log = read_log(dataset_path("demo").parents[1] / "tests" / "data" / "hostile" / "logs" / "index_saturated.csv")
+    measures = measure_trial(log, 300.0, 0.2, AnalysisOptions(limit_gf=320.0))
+    assert measures.values["status"] == "saturated"
+    ax = figures.plot_trial(log, measures, title="Trial: saturated, no margin", note=measures.values["reason"])
+    assert ax.get_ylim()[1] < 1.1 * 468.3
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "slip force W/(2 mu) 750 gf (off the scale)" in labels
+
+
+def test_a_note_goes_below_the_axes_not_into_the_title():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.text import Text
+
+    log = read_log(dataset_path("demo", "logs", "w300_mu0.55", "E01_r1.csv"))
+    reason = "the base does not stay at its lowest level for 0.2 s " * 4
+    ax = figures.plot_trial(log, None, title="Trial x: no_liftoff", note=reason)
+    canvas = FigureCanvasAgg(ax.figure)
+    canvas.draw()
+    (box,) = [t for t in ax.texts if "lowest level" in t.get_text()]
+    extent, frame = Text.get_window_extent(box, canvas.get_renderer()), ax.get_window_extent(canvas.get_renderer())
+    label = ax.xaxis.label.get_window_extent(canvas.get_renderer())
+    assert extent.y1 < label.y0 <= frame.y0 and extent.y0 >= 0  # under the x label, inside the figure
+    assert extent.x1 <= ax.figure.bbox.x1 and "\n" in box.get_text()  # wrapped to fit
+    assert ax.get_title() == "Trial x: no_liftoff"

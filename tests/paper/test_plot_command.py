@@ -1,5 +1,6 @@
-"""``smds plot trial``: a trial the analysis rejects is drawn with its reason in the title, and a
-log that cannot be read is one error line, never a traceback."""
+"""``smds plot trial``: a trial the analysis rejects is drawn with its status in the title and its
+reason in a note below the axes, and a log that cannot be read is one error line, never a
+traceback."""
 
 import numpy as np
 import pytest
@@ -27,7 +28,8 @@ def test_a_rejected_trial_is_drawn_with_its_reason(two_trials, tmp_path):
     kept = [line for line in lines[header + 1 :] if float(line.split(",")[0]) < 0.9]
     log.write_text("\n".join(lines[: header + 1] + kept) + "\n")
     ax = plot_command._trial_figure(folder, manifest["trial_id"].iloc[0], AnalysisOptions())
-    assert "no_liftoff" in ax.get_title() and len(ax.lines) == 3
+    assert ax.get_title() == f"Trial {manifest['trial_id'].iloc[0]}: no_liftoff" and len(ax.lines) == 3
+    assert any("the base does not stay at its lowest level" in text.get_text() for text in ax.texts)  # a note
     written = plot_command.draw("trial", tmp_path / "t.png", trials=folder, trial_id=manifest["trial_id"].iloc[0])
     assert written[0].stat().st_size > 1000
 
