@@ -94,9 +94,9 @@ def _upright_names(ax, labels, low: float, high: float) -> float:
     edge = 0.5 * gap
     placed = np.empty(len(labels))
     placed[order] = spread_labels(centres, gap, low + edge, high - edge)
-    for (centre, name, line), x in zip(labels, placed):
+    for (centre, name, colour), x in zip(labels, placed):
         ax.annotate(name, (centre, 1.0), xytext=(x, 1.08), ha="center", va="bottom", rotation=90, fontsize=size,
-                    color=line.get_color(), arrowprops={"arrowstyle": "-", "color": line.get_color(), "linewidth": 0.6,
+                    color=colour, arrowprops={"arrowstyle": "-", "color": colour, "linewidth": 0.6,
                     "shrinkA": 0, "shrinkB": 0, "alpha": 0.7})  # fmt: skip
     longest_in = max(len(name) for _, name, _ in labels) * 0.62 * size / 72.0
     height_in = figure.get_figheight() * 0.7
@@ -121,16 +121,16 @@ def plot_memberships(variable: Variable, ax=None, points: int = 601, input_names
         mu = term.membership(x)
         (line,) = ax.plot(x, mu, linewidth=1.8)
         core = x[mu >= mu.max() - 1e-12] if mu.max() > 0 else x[:1]
-        labels.append((float((core[0] + core[-1]) / 2.0), term.name, line))
+        labels.append((float((core[0] + core[-1]) / 2.0), term.name, line.get_color()))
     positions = np.sort([position for position, _, _ in labels])
     upright = positions.size > 1 and float(np.diff(positions).min()) < LABEL_GAP * (high - low)
     top = 1.12
     if upright:
         top = _upright_names(ax, labels, low, high)
     else:
-        for position, name, line in labels:
+        for position, name, colour in labels:
             shown_at = float(np.clip(position, low + inset, high - inset))
-            ax.annotate(name, (shown_at, 1.02), ha="center", va="bottom", color=line.get_color(), fontsize=9)
+            ax.annotate(name, (shown_at, 1.02), ha="center", va="bottom", color=colour, fontsize=9)
     unit = f" ({variable.unit})" if variable.unit else ""
     ax.set_xlabel(f"{variable.name}{unit}")
     ax.set_ylabel("Degree of membership")
@@ -157,13 +157,19 @@ def _plot_sugeno_output(variable: Variable, ax, input_names: tuple[str, ...]):
     constants = [t for t in variable.terms if t.shape == "constant"]
     linear = [t for t in variable.terms if t.shape == "linear"]
     levels = [t.params[0] for t in constants]
+    top = 1.3
     low, high = min([*levels, *variable.range]), max([*levels, *variable.range])
     pad = 0.05 * (high - low) if high > low else 1.0
     if constants:
         ax.vlines(levels, 0, 1, linewidth=2.0)
-        ax.plot(levels, np.ones(len(levels)), "o")
-        for term in constants:
-            ax.annotate(term.name, (term.params[0], 1.03), ha="center", va="bottom", fontsize=8)
+        ax.plot(levels, np.ones(len(levels)), "o", markersize=4)
+        labels = [(float(t.params[0]), t.name, "black") for t in constants]
+        gaps = np.diff(np.sort(levels))
+        if gaps.size and float(gaps.min()) < LABEL_GAP * (high - low):  # crowded: upright and spread apart
+            top = _upright_names(ax, labels, low - pad, high + pad)
+        else:
+            for level, name, _ in labels:
+                ax.annotate(name, (level, 1.03), ha="center", va="bottom", fontsize=8)
     if linear:
         listed = [_linear_text(t, input_names) for t in linear[:MAX_LISTED_TERMS]]
         if len(linear) > MAX_LISTED_TERMS:
@@ -173,6 +179,7 @@ def _plot_sugeno_output(variable: Variable, ax, input_names: tuple[str, ...]):
     ax.set_xlabel(f"{variable.name}{unit}")
     ax.set_ylabel("Degree (a constant level is a spike)")
     ax.set_xlim(low - pad, high + pad)
-    ax.set_ylim(0, 1.3)
+    ax.set_ylim(0, max(1.3, top))
+    ax.set_yticks(np.linspace(0, 1, 6))
     ax.set_title(f"Sugeno output {variable.name}: its levels (a Sugeno output has no membership functions)", fontsize=9)
     return ax

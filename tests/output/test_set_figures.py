@@ -77,3 +77,12 @@ def test_the_papers_names_do_not_overlap(paper_system):
         boxes, frame = _boxes(plot_memberships(variable))
         assert not any(a.overlaps(b) for k, a in enumerate(boxes) for b in boxes[k + 1 :])
         assert all(frame.x0 <= box.x0 and box.x1 <= frame.x1 for box in boxes)
+
+
+def test_28_crowded_sugeno_levels_do_not_overlap():
+    # The same 28 values as a Sugeno output's constant levels (build-fis --type sugeno of the spike layout).
+    terms = tuple(Term(f"{c:.1f} gf", "constant", (c,)) for c in SPIKE_CENTRES)
+    ax = plot_memberships(Variable("Sm_s", (0.0, 376.5625), terms, "gf"))
+    boxes, frame = _boxes(ax)
+    assert len(boxes) == 28 and not any(a.overlaps(b) for k, a in enumerate(boxes) for b in boxes[k + 1 :])
+    assert all(frame.x0 <= box.x0 and box.x1 <= frame.x1 and box.y1 <= frame.y1 for box in boxes)
