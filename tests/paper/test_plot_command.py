@@ -85,3 +85,24 @@ def test_a_loop_series_with_an_infinity_is_one_error(tmp_path):
     assert not (tmp_path / "l.png").exists()
     with pytest.raises(InputDataError, match="--output: not used with --series"):
         plot_command.draw("loop", tmp_path / "l.png", series=series, output="Sm_s")
+
+
+@pytest.mark.parametrize("kind", ["memberships", "surface", "heatmap", "loop", "comparison", "trial", "margins"])
+def test_every_title_and_label_fits_its_figure(tmp_path, kind):
+    # Drawn as smds plot draws it (defaults): every title, axis label and note inside the
+    # figure's own box once laid out, so nothing is cut at the edge of the image.
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    drawn = plot_command._draw(kind, tmp_path / "x.png", fis="paper", variable=None, series=None, quantity="sm_pct",
+                               human=None, trials=None, trial_id=None, weight_gf=None, cof=None, episodes=None,
+                               analysis=AnalysisOptions(), inputs=None, output=None)  # fmt: skip
+    for ax, _ in drawn:
+        canvas = FigureCanvasAgg(ax.figure)
+        canvas.draw()
+        renderer, frame = canvas.get_renderer(), ax.figure.bbox
+        for each in ax.figure.axes:
+            for text in [each.title, each.xaxis.label, each.yaxis.label, *each.texts]:
+                if text.get_text() and text.get_visible():
+                    box = text.get_window_extent(renderer)
+                    assert frame.x0 - 1 <= box.x0 and box.x1 <= frame.x1 + 1, (kind, text.get_text())
+                    assert frame.y0 - 1 <= box.y0 and box.y1 <= frame.y1 + 1, (kind, text.get_text())
