@@ -95,7 +95,9 @@ def two_names(text: str, option: str) -> tuple[str, str]:
 @handle_errors
 def plot(
     kind: Annotated[PlotKind, typer.Argument(metavar="KIND", help="What to draw.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Image to write (.png, .svg or .pdf).")],
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="Image to write (.png, .svg or .pdf; with --format, no suffix needed).")
+    ],
     fis: Annotated[
         str | None, typer.Option("--fis", help="A preset name (paper, the default) or a .json/.fis file.")
     ] = None,
