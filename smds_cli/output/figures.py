@@ -3,13 +3,15 @@ axes when None) and returns the Axes; none shows or saves anything (Figures 7-16
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
 from smds_cli.errors import InputDataError, brief_names
-from smds_cli.fuzzy.membership import SUGENO_SHAPES
-from smds_cli.fuzzy.system import FuzzySystem, Variable
+from smds_cli.fuzzy.system import FuzzySystem
+from smds_cli.output.set_figures import plot_memberships as plot_memberships  # one import for every figure
 from smds_cli.trials.logs import TrialLog
 from smds_cli.trials.margins import lowest_weighted_average, round_half_away
 from smds_cli.trials.trial import TrialMeasures
@@ -20,78 +22,6 @@ def _axes(ax, projection: str | None = None, size=(6.4, 4.0)):
     if ax is not None:
         return ax
     return Figure(figsize=size, layout="constrained").add_subplot(projection=projection)
-
-
-LABEL_GAP = 0.06  # share of the range two set names need side by side; closer ones stand upright
-
-
-def plot_memberships(variable: Variable, ax=None, points: int = 601, input_names: tuple[str, ...] = ()):
-    """A variable's sets over its range with their names (Figures 7-9). Names of sets closer
-    than the text needs (a designed system's output spikes) are written upright, not overlapped.
-    A Sugeno output has no membership curves: its constant levels are drawn as spikes of height
-    1 (what each rule adds at full strength) and its linear ones written out (``input_names``
-    name their coefficients)."""
-    ax = _axes(ax)
-    if variable.terms and all(term.shape in SUGENO_SHAPES for term in variable.terms):
-        return _plot_sugeno_output(variable, ax, input_names)
-    low, high = variable.range
-    x = np.linspace(low, high, points)
-    inset = 0.03 * (high - low)  # keep labels of sets peaking at an end inside the axes
-    labels = []
-    for term in variable.terms:
-        mu = term.membership(x)
-        (line,) = ax.plot(x, mu, linewidth=1.8)
-        core = x[mu >= mu.max() - 1e-12] if mu.max() > 0 else x[:1]
-        labels.append((float(np.clip((core[0] + core[-1]) / 2.0, low + inset, high - inset)), term.name, line))
-    positions = np.sort([position for position, _, _ in labels])
-    upright = positions.size > 1 and float(np.diff(positions).min()) < LABEL_GAP * (high - low)
-    style = {"rotation": 90, "fontsize": 7} if upright else {"fontsize": 9}
-    for position, name, line in labels:
-        ax.annotate(name, (position, 1.02), ha="center", va="bottom", color=line.get_color(), **style)
-    unit = f" ({variable.unit})" if variable.unit else ""
-    ax.set_xlabel(f"{variable.name}{unit}")
-    ax.set_ylabel("Degree of membership")
-    ax.set_xlim(low, high)
-    ax.set_ylim(0, 1.4 if upright else 1.12)
-    ax.set_title(f"Membership functions of {variable.name}")
-    return ax
-
-
-MAX_LISTED_TERMS = 12  # linear output levels written out on a Sugeno output's figure
-
-
-def _linear_text(term, input_names: tuple[str, ...]) -> str:
-    *slopes, constant = term.params
-    names = input_names if len(input_names) == len(slopes) else [f"x{k + 1}" for k in range(len(slopes))]
-    parts = [f"{a:.4g} {name}" for a, name in zip(slopes, names) if a != 0][:4]
-    more = " + ..." if sum(a != 0 for a in slopes) > 4 else ""
-    return f"{term.name} = " + " + ".join(parts + [f"{constant:.4g}"]) + more
-
-
-def _plot_sugeno_output(variable: Variable, ax, input_names: tuple[str, ...]):
-    """A Sugeno output: constants as spikes at their level, linear levels listed in a note."""
-    constants = [t for t in variable.terms if t.shape == "constant"]
-    linear = [t for t in variable.terms if t.shape == "linear"]
-    levels = [t.params[0] for t in constants]
-    low, high = min([*levels, *variable.range]), max([*levels, *variable.range])
-    pad = 0.05 * (high - low) if high > low else 1.0
-    if constants:
-        ax.vlines(levels, 0, 1, linewidth=2.0)
-        ax.plot(levels, np.ones(len(levels)), "o")
-        for term in constants:
-            ax.annotate(term.name, (term.params[0], 1.03), ha="center", va="bottom", fontsize=8)
-    if linear:
-        listed = [_linear_text(t, input_names) for t in linear[:MAX_LISTED_TERMS]]
-        if len(linear) > MAX_LISTED_TERMS:
-            listed.append(f"... {len(linear) - MAX_LISTED_TERMS} more")
-        ax.text(0.02, 0.95, "linear levels:\n" + "\n".join(listed), transform=ax.transAxes, va="top", fontsize=7)
-    unit = f" ({variable.unit})" if variable.unit else ""
-    ax.set_xlabel(f"{variable.name}{unit}")
-    ax.set_ylabel("Degree (a constant level is a spike)")
-    ax.set_xlim(low - pad, high + pad)
-    ax.set_ylim(0, 1.3)
-    ax.set_title(f"Sugeno output {variable.name}: its levels (a Sugeno output has no membership functions)", fontsize=9)
-    return ax
 
 
 def _output_index(system: FuzzySystem, output: str | None) -> int:
@@ -170,11 +100,36 @@ def plot_control_surface(
     note = (
         f"\n(the other {held} input{'s' if held > 1 else ''} at the middle of {'their' if held > 1 else 'its'} range)"
     )
+    named = f": {shown.name}" if len(system.outputs) > 1 else ""  # which of its outputs this is
     if held:
-        ax.set_title(f"Control surface of {system.name}{note}", fontsize=10)
+        ax.set_title(f"Control surface of {system.name}{named}{note}", fontsize=10)
     else:
-        ax.set_title(f"Control surface of {system.name}")
+        ax.set_title(f"Control surface of {system.name}{named}")
     return ax
+
+
+MAX_SURFACE_PANELS = 6  # outputs one figure shows side by side; more must be named one at a time
+
+
+def plot_every_output(
+    system: FuzzySystem, style: str = "surface", resolution: int = 41, inputs: tuple[str, str] | None = None
+) -> list:
+    """The control surface of every output of ``system``, one panel each on one figure (at
+    most MAX_SURFACE_PANELS, three to a row); returns the panels' Axes."""
+    count = len(system.outputs)
+    if count > MAX_SURFACE_PANELS:
+        raise InputDataError(
+            f"fuzzy system {system.name!r} has {count} outputs ({brief_names([v.name for v in system.outputs])}): "
+            f"a figure shows at most {MAX_SURFACE_PANELS} side by side, so name one"
+        )
+    columns = min(count, 3)
+    rows = -(-count // columns)
+    figure = Figure(figsize=(5.4 * columns, (5.0 if style == "surface" else 4.0) * rows), layout="constrained")
+    projection = "3d" if style == "surface" else None
+    panels = [figure.add_subplot(rows, columns, k + 1, projection=projection) for k in range(count)]
+    for ax, variable in zip(panels, system.outputs):
+        plot_control_surface(system, ax, style, resolution, inputs, variable.name)
+    return panels
 
 
 PCT_AXIS_TOP = 30.0  # Figure 13's main axis: the 5-20 % the loop settles in, not its first steps
@@ -184,33 +139,43 @@ def plot_closed_loop(series: pd.DataFrame, quantity: str = "sm_gf", ax=None):
     """Sm_s (Figure 12) or Sm% (Figure 13) against time in the closed loop, one line per CoF.
 
     Sm% starts near 106 % (a 20 gf grip adding a 21 gf margin), which would squash the range
-    that matters; the main axis stops at 30 %, says so, and an inset shows the whole curves.
+    that matters; the main axis stops at 30 %, says so, and a panel beside it (an inset when
+    ``ax`` is given) shows the whole curves. Returns the main Axes.
     """
-    ax = _axes(ax, size=(7.0, 4.8))
     shown = series.dropna(subset=[quantity])
+    clipped = quantity == "sm_pct" and not shown.empty and shown[quantity].max() > PCT_AXIS_TOP
+    whole = None
+    if ax is None and clipped:
+        figure = Figure(figsize=(10.0, 4.8), layout="constrained")
+        ax, whole = figure.subplots(1, 2, width_ratios=[2.2, 1.0])
+    ax = _axes(ax, size=(7.0, 4.8))
     for cof, run in shown.groupby("cof", sort=False):
         ax.plot(run["time_s"], run[quantity], linewidth=1.5, label=f"CoF {cof:g}")
     ax.set_xlabel("Time (s)")
     ax.set_ylabel("Sm_s (gf)" if quantity == "sm_gf" else "Sm (%)")
     ax.set_title("Sm_s derivation in the closed loop" if quantity == "sm_gf" else "Sm% derivation in the closed loop")
     ax.grid(alpha=0.3)
-    if quantity == "sm_pct" and not shown.empty and shown[quantity].max() > PCT_AXIS_TOP:
-        _clip_with_inset(ax, shown, quantity)
+    if clipped:
+        ax.set_ylim(0, PCT_AXIS_TOP)
+        ax.set_title(f"Sm% derivation in the closed loop (axis clipped at {PCT_AXIS_TOP:g} %)")
+        _whole_range(whole if whole is not None else ax.inset_axes([0.55, 0.45, 0.43, 0.45]), shown, quantity)
     ax.legend(fontsize=8, ncol=5, frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.13))
     return ax
 
 
-def _clip_with_inset(ax, shown: pd.DataFrame, quantity: str) -> None:
-    """Stop the main axis at PCT_AXIS_TOP, note it, and draw the full range in an inset."""
-    highest = float(shown[quantity].max())
-    ax.set_ylim(0, PCT_AXIS_TOP)
-    inset = ax.inset_axes([0.6, 0.5, 0.38, 0.38])
+def _whole_range(ax, shown: pd.DataFrame, quantity: str) -> None:
+    """The curves over their whole range, in the main axis's colours, the clipped band shaded."""
     for _, run in shown.groupby("cof", sort=False):
-        inset.plot(run["time_s"], run[quantity], linewidth=1.0)
-    inset.set_ylim(0, highest * 1.05)
-    inset.set_title(f"the whole range (main axis clipped at {PCT_AXIS_TOP:g} %)", fontsize=7)
-    inset.tick_params(labelsize=7)
-    inset.grid(alpha=0.3)
+        ax.plot(run["time_s"], run[quantity], linewidth=1.2)
+    ax.set_ylim(0, float(shown[quantity].max()) * 1.05)
+    ax.axhspan(0, PCT_AXIS_TOP, color="0.5", alpha=0.12, linewidth=0)
+    ax.text(0.97, PCT_AXIS_TOP, f"main axis: 0-{PCT_AXIS_TOP:g} %", transform=ax.get_yaxis_transform(),
+            ha="right", va="bottom", fontsize=8, color="0.3")  # fmt: skip
+    ax.set_title("The whole range", fontsize=10)
+    ax.set_xlabel("Time (s)", fontsize=9)
+    ax.set_ylabel("Sm (%)", fontsize=9)
+    ax.tick_params(labelsize=8)
+    ax.grid(alpha=0.3)
 
 
 def plot_comparison(points: pd.DataFrame, quantity: str = "sm_gf", ax=None):
@@ -280,7 +245,7 @@ def _trial_rates_and_hold(ax, measures: TrialMeasures) -> None:
             ax.plot([start, end], [hold, hold], color="tab:purple", linewidth=2.5, label=label)
 
 
-OFF_SCALE = 5.0  # a slip force past this many times the largest reading is named, not drawn
+OFF_SCALE = 1.3  # a slip force past this many times the largest reading is named, not drawn (axes fit the data)
 
 
 def _trial_margin(ax, measures: TrialMeasures) -> None:
@@ -290,7 +255,8 @@ def _trial_margin(ax, measures: TrialMeasures) -> None:
     forces = measures.forces
     loads = [] if forces.load_gf is None else [float(np.max(forces.load_gf))]
     highest = max(float(np.max(forces.thumb_gf)), float(np.max(forces.index_gf)), *loads, 1.0)
-    # A slip force far above every reading (a CoF typed as 1e-300) would squash the traces flat.
+    # A slip force well above every reading (cells saturated low, a CoF typed as 1e-300) would stretch
+    # the axis away from the traces (a saturated trial's readings stop at the limit): named instead.
     on_scale = measures.slip_gf <= OFF_SCALE * highest
     ax.axhline(
         measures.slip_gf if on_scale else np.nan,
@@ -322,12 +288,15 @@ def _trial_margin(ax, measures: TrialMeasures) -> None:
         )
 
 
-def plot_trial(log: TrialLog, measures: TrialMeasures | None = None, ax=None, title: str | None = None):
+def plot_trial(
+    log: TrialLog, measures: TrialMeasures | None = None, ax=None, title: str | None = None, note: str | None = None
+):
     """A trial's forces: both digits' grip (the index dashed, so neither hides the other) and the
     load the fingers carry, tared; with ``measures`` the contacts, load start, the peak grip and
     load rates, lift-off, the slip force W / (2 mu), F_nm at lift-off and the margin Sm between
     them, and the static hold with its grip. Without (a trial the
-    analysis rejects) the raw readings, grips and base or load (whichever the rig has)."""
+    analysis rejects) the raw readings, grips and base or load (whichever the rig has). ``note``
+    (a rejection's or a warning's reason) goes in a box below the axes, not into the title."""
     ax = _axes(ax, size=(10.5, 4.5))
     if measures is None:
         ax.plot(log.time_s, log.grip_thumb_gf, label="grip, thumb", linewidth=1.4)
@@ -349,9 +318,19 @@ def plot_trial(log: TrialLog, measures: TrialMeasures | None = None, ax=None, ti
     ax.set_xlabel("Time (s)")
     ax.set_ylabel("Force (gf)")
     ax.set_title(title or "Grip-lift trial", fontsize=9)
+    if note:
+        _note_below(ax, note)
     ax.legend(fontsize=7, frameon=False, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # beside, not over, the lines
     ax.grid(alpha=0.3)
     return ax
+
+
+def _note_below(ax, note: str) -> None:
+    """A note in a box under the x label, wrapped to the axes' width."""
+    columns = max(40, int(ax.figure.get_figwidth() * 0.62 * 72 / 7 / 0.6))  # 7 pt characters across the axes
+    ax.annotate("\n".join(textwrap.wrap(note, columns)), xy=(0.0, 0.0), xycoords=("axes fraction", ax.xaxis.label),
+                xytext=(0, -6), textcoords="offset points", ha="left", va="top", fontsize=7,
+                bbox={"boxstyle": "round,pad=0.4", "facecolor": "0.96", "edgecolor": "0.7"})  # fmt: skip
 
 
 def plot_margin_distribution(margins_gf: np.ndarray, lowest: int = 14, ax=None, title: str | None = None):

@@ -5,6 +5,7 @@ import io
 import matplotlib.image
 import numpy as np
 import pytest
+from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from smds_cli.control.closed_loop import simulate_grasp
@@ -131,10 +132,15 @@ def test_plot_bad_suffix(tmp_path):
 def test_figure13_axis_stops_at_30_percent_and_an_inset_shows_the_rest(paper_system):
     series = simulate_grasp(paper_system, [0.21])  # its first step is 106 % (Table 6)
     ax = figures.plot_closed_loop(series, "sm_pct")
-    assert ax.get_ylim() == (0.0, 30.0)
-    (inset,) = ax.child_axes
-    assert inset.get_ylim()[1] > 106 and "clipped at 30 %" in inset.get_title()
-    assert not figures.plot_closed_loop(series, "sm_gf").child_axes
+    assert ax.get_ylim() == (0.0, 30.0) and "clipped at 30 %" in ax.get_title()
+    main, whole = ax.figure.axes  # the whole range a panel of its own, its labels as large as the main's
+    assert main is ax and whole.get_ylim()[1] > 106 and whole.get_title() == "The whole range"
+    assert [line.get_color() for line in whole.lines] == [line.get_color() for line in ax.lines]
+    assert min(label.get_fontsize() for label in whole.get_yticklabels()) >= 8
+    assert len(figures.plot_closed_loop(series, "sm_gf").figure.axes) == 1
+    rendered(ax)
+    given = Figure().add_subplot()  # on Axes given, an inset
+    assert figures.plot_closed_loop(series, "sm_pct", ax=given).child_axes[0].get_title() == "The whole range"
 
 
 def test_margins_fewer_than_the_lowest_count_say_all_are_averaged():
@@ -221,3 +227,59 @@ def test_a_sugeno_output_shows_its_levels():
     assert stems.get_segments()[0].tolist() == [[2.0, 0.0], [2.0, 1.0]]  # a spike at the constant 2
     assert "has no membership functions" in ax.get_title()
     rendered(ax)
+
+
+def test_every_output_of_a_system_of_several_is_a_panel():
+    # Truth: each heat map's values are the system's own evaluation of that output, by name,
+    # at the grid's points (x0 across, x1 up).
+    system = _system(2, ("first", "second", "third"))
+    panels = figures.plot_every_output(system, style="heatmap", resolution=5)
+    assert len({ax.figure for ax in panels}) == 1 and len(panels) == 3
+    grid = np.meshgrid(np.linspace(0, 10, 5), np.linspace(0, 10, 5))
+    expected = system.evaluate(np.column_stack([a.ravel() for a in grid]))
+    for k, ax in enumerate(panels):
+        (mesh,) = ax.collections
+        np.testing.assert_array_equal(np.asarray(mesh.get_array()).ravel(), expected[:, k])
+        assert ax.get_title() == f"Control surface of s: {system.outputs[k].name}"
+    surfaces = figures.plot_every_output(system, resolution=5)
+    assert [ax.name for ax in surfaces] == ["3d"] * 3
+    rendered(surfaces[0])
+
+
+def test_more_outputs_than_a_figure_holds_must_be_named():
+    from smds_cli.errors import InputDataError
+
+    with pytest.raises(InputDataError, match="has 7 outputs .*: a figure shows at most 6 side by side, so name one"):
+        figures.plot_every_output(_system(2, tuple(f"y{k}" for k in range(7))))
+
+
+def test_a_saturated_trial_keeps_its_axis_on_the_readings():
+    # The hostile corpus's index_saturated.csv read at CoF 0.2: the slip force W / (2 mu) is
+    # 300 / 0.4 = 750 gf, far above the highest reading (the thumb's 468.3 gf in the file); the
+    # axis stays on the readings and the legend names the slip force instead of drawing it.
+    from smds_cli.trials.trial import AnalysisOptions
+
+    log = read_log(dataset_path("demo").parents[1] / "tests" / "data" / "hostile" / "logs" / "index_saturated.csv")
+    measures = measure_trial(log, 300.0, 0.2, AnalysisOptions(limit_gf=320.0))
+    assert measures.values["status"] == "saturated"
+    ax = figures.plot_trial(log, measures, title="Trial: saturated, no margin", note=measures.values["reason"])
+    assert ax.get_ylim()[1] < 1.1 * 468.3
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "slip force W/(2 mu) 750 gf (off the scale)" in labels
+
+
+def test_a_note_goes_below_the_axes_not_into_the_title():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.text import Text
+
+    log = read_log(dataset_path("demo", "logs", "w300_mu0.55", "E01_r1.csv"))
+    reason = "the base does not stay at its lowest level for 0.2 s " * 4
+    ax = figures.plot_trial(log, None, title="Trial x: no_liftoff", note=reason)
+    canvas = FigureCanvasAgg(ax.figure)
+    canvas.draw()
+    (box,) = [t for t in ax.texts if "lowest level" in t.get_text()]
+    extent, frame = Text.get_window_extent(box, canvas.get_renderer()), ax.get_window_extent(canvas.get_renderer())
+    label = ax.xaxis.label.get_window_extent(canvas.get_renderer())
+    assert extent.y1 < label.y0 <= frame.y0 and extent.y0 >= 0  # under the x label, inside the figure
+    assert extent.x1 <= ax.figure.bbox.x1 and "\n" in box.get_text()  # wrapped to fit
+    assert ax.get_title() == "Trial x: no_liftoff"
