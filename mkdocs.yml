@@ -13,6 +13,7 @@ nav:
   - Methods: methods.md
   - File formats: formats.md
   - Trial logs: trials.md
+  - Your own rig: rigs.md
   - The designed SMDS: design.md
   - The benchmark: benchmark.md
   - Precision and speed: precision.md

@@ -29,7 +29,6 @@ FENCE = re.compile(r"^(`{3,})(\S*)\s*$")
 MARKER = re.compile(r"^<!-- example: (?:file (?P<file>[\w.-]+)|not run: (?P<reason>\S.*?)) -->$")
 ELLIPSIS = "..."
 # A page that another line of work brings: README may link to it before it arrives.
-PENDING_PAGES = {"docs/rigs.md": "the rig support and smds import way-eeg-gal"}
 LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
 
 
@@ -208,8 +207,6 @@ def test_readme_links_resolve():
         path = target.split("#", 1)[0]
         if not path or re.match(r"^[a-z]+:", path):
             continue
-        if path in PENDING_PAGES and not (ROOT / path).exists():
-            continue  # arrives with PENDING_PAGES[path]
         assert (ROOT / path).exists(), f"README.md links to {target}, which is not in the checkout"
 
 
