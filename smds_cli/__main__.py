@@ -25,6 +25,11 @@ def _interrupt(signum, frame) -> None:
 
 def main() -> None:
     """Run the command line with the arguments of this process."""
+    if sys.argv[1:] == ["--version"]:  # what `smds --version` prints, without building the command line
+        from smds_cli import __version__
+
+        sys.stdout.write(f"smds {__version__}\n")
+        return
     signal.signal(signal.SIGTERM, _terminate)
     signal.signal(signal.SIGINT, _interrupt)
     try:

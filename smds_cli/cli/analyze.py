@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -19,14 +19,11 @@ from smds_cli.cli.console import (
     progress_bar,
 )
 from smds_cli.errors import InputDataError
-from smds_cli.files import check_output_folder
-from smds_cli.paper.layouts import analysis_layouts
-from smds_cli.trials import optimum
-from smds_cli.trials.analysis import Analysis, AnalysisOptions, analyse_trial_set, write_analysis
-from smds_cli.trials.synth import SynthSettings, synthesize
-from smds_cli.trials.traces import TraceShape
 
-ShapeChoice = choices("ShapeChoice", TraceShape)
+if TYPE_CHECKING:  # the library loads when a command runs, not for --help (cli/choices.py)
+    from smds_cli.trials.analysis import Analysis
+
+ShapeChoice = choices("ShapeChoice", "smds_cli.trials.traces:TraceShape")
 SHOWN = 20  # rejected trials listed one by one on stderr
 
 
@@ -56,7 +53,7 @@ def _report(result: Analysis, out: Path | None) -> None:
         consoles.err.print(f"note: {note}", markup=False)
 
 
-EstimatorChoice = choices("EstimatorChoice", optimum.Estimator)
+EstimatorChoice = choices("EstimatorChoice", "smds_cli.trials.optimum:Estimator")
 EstimatorOption = Annotated[
     EstimatorChoice,
     typer.Option(help="A point's optimum: the paper's lowest-14 average, or the robust 20th percentile."),
@@ -124,6 +121,10 @@ def analyze(
 
     Example: smds analyze datasets/demo --out reports/analysis
     """
+    from smds_cli.files import check_output_folder
+    from smds_cli.paper.layouts import analysis_layouts
+    from smds_cli.trials.analysis import AnalysisOptions, analyse_trial_set, write_analysis
+
     options = AnalysisOptions(
         baseline_s=baseline_s,
         hold_s=hold_s,
@@ -169,6 +170,8 @@ def synth(
 
     Example: smds synth /tmp/demo --rate-hz 1000 --seed 1
     """
+    from smds_cli.trials.synth import SynthSettings, synthesize
+
     settings = SynthSettings(
         seed=seed,
         rate_hz=rate_hz,

@@ -7,24 +7,23 @@ from typing import Annotated
 
 import typer
 
-from smds_cli.cli.app import FormatOption, MarginOutputOption, OutOption, handle_errors
+from smds_cli.cli.app import FormatOption, MarginOutputOption, OutOption, handle_errors, options_for
+from smds_cli.cli.choices import default
 from smds_cli.cli.console import OutputFormat, consoles, emit, inputs, output_text, print_table, progress_bar
-from smds_cli.control.benchmark import (
-    DEFAULT_EPISODES,
-    DEFAULT_REFERENCE,
-    MAX_EPISODES,
-    MAX_KEPT_ROWS,
-    benchmark_record,
-    plan_benchmark,
-)
-from smds_cli.control.controllers import DEFAULT_CONTROLLERS
-from smds_cli.control.scenarios import DEFAULT_SCENARIO, SCENARIO_NAMES
-from smds_cli.files import check_output_file, csv_text, write_texts_together
-from smds_cli.paper.layouts import benchmark_layouts
+
+# the library's, repeated in plain Python for a light --help (cli/choices.py)
+DEFAULT_CONTROLLERS = default("smds_cli.control.controllers:DEFAULT_CONTROLLERS")
+DEFAULT_EPISODES = default("smds_cli.control.benchmark:DEFAULT_EPISODES")
+DEFAULT_REFERENCE = default("smds_cli.control.benchmark:DEFAULT_REFERENCE")
+DEFAULT_SCENARIO = default("smds_cli.control.scenarios:DEFAULT_SCENARIO")
+MAX_EPISODES = default("smds_cli.control.benchmark:MAX_EPISODES")
+SCENARIO_NAMES = default("smds_cli.control.scenarios:SCENARIO_NAMES")
 
 
 def _check_outputs(out: Path | None, episodes_out: Path | None, protected: list[Path]) -> None:
     """Both outputs checked before the work: neither an input, nor the same file."""
+    from smds_cli.files import check_output_file
+
     if out is not None and episodes_out is not None and out.resolve() == episodes_out.resolve():
         raise typer.BadParameter("names the same file as --out; give each output its own", param_hint="--episodes-out")
     for path, option in ((out, "--out"), (episodes_out, "--episodes-out")):
@@ -70,7 +69,10 @@ def benchmark_command(
 
     Example: smds benchmark --controllers paper,hybrid:paper,fixed:0.2,oracle --episodes 5000
     """
-    plan = plan_benchmark(controllers, scenario, episodes, seed, reference, output, step_s)
+    from smds_cli.control.benchmark import MAX_KEPT_ROWS, plan_benchmark
+
+    with options_for({"controllers: ": "--controllers: "}):  # the library's parameter, the user's option
+        plan = plan_benchmark(controllers, scenario, episodes, seed, reference, output, step_s)
     protected = inputs(*plan.inputs)
     _check_outputs(out, episodes_out, protected)
     rows = episodes * len(plan.controllers)
@@ -86,6 +88,10 @@ def benchmark_command(
 
 
 def _write(result, fmt: OutputFormat, out: Path | None, episodes_out: Path | None, protected: list[Path]) -> None:
+    from smds_cli.control.benchmark import benchmark_record
+    from smds_cli.files import csv_text, write_texts_together
+    from smds_cli.paper.layouts import benchmark_layouts
+
     layouts = benchmark_layouts(result)
     machine = result.summary if fmt is OutputFormat.csv else benchmark_record(result)
     if out is None or episodes_out is None:

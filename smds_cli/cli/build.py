@@ -8,21 +8,16 @@ from typing import Annotated
 import typer
 
 from smds_cli.cli.analyze import EstimatorChoice
-from smds_cli.cli.app import FormatOption, handle_errors
+from smds_cli.cli.app import FormatOption, handle_errors, in_options, options_for
+from smds_cli.cli.choices import default
 from smds_cli.cli.console import OutputFormat, choices, consoles, emit, progress_bar
-from smds_cli.design.build import (
-    DesignSettings,
-    build_fis,
-    check_bootstrap_source,
-    check_output_paths,
-    write_system_files,
-)
-from smds_cli.design.output_sets import SystemKind
-from smds_cli.design.sets import MAX_BOOTSTRAP
-from smds_cli.fuzzy.loading import load_fis
-from smds_cli.paper.layouts import design_layouts
-from smds_cli.trials.human_table import read_human_table
-from smds_cli.trials.trial_table import read_trial_table
+
+MAX_BOOTSTRAP = default("smds_cli.design.sets:MAX_BOOTSTRAP")  # the library's (cli/choices.py)
+# DesignSettings' messages begin with the setting's name: shown as the option that sets it
+SETTING_OPTIONS = {"ft_sets + fn_sets": "--ft-sets + --fn-sets", "tune and smoothing": "--tune and --smoothing"}
+SETTING_OPTIONS |= {f"{name} ": f"--{name.replace('_', '-')} " for name in ("ft_sets", "fn_sets", "grip_limit_gf")}
+SETTING_OPTIONS |= {f"{name} ": f"--{name} " for name in ("smoothing", "bootstrap", "seed", "estimator")}
+SETTING_OPTIONS |= {"kind ": "--type "}
 
 TuneOption = Annotated[
     bool, typer.Option("--tune", help="Fit the human points as closely as the monotone layout allows (smoothing 0.1).")
@@ -37,7 +32,7 @@ BootstrapOption = Annotated[
         f"sensitivity), or with --trials of the subjects (the human optima's uncertainty); at most {MAX_BOOTSTRAP:,}."
     ),
 ]
-KindChoice = choices("KindChoice", SystemKind)
+KindChoice = choices("KindChoice", "smds_cli.design.output_sets:SystemKind")
 KindOption = Annotated[
     KindChoice,
     typer.Option(
@@ -94,29 +89,50 @@ def build_fis_command(
 
     Example: smds build-fis datasets/paper/human_optimum.csv --type sugeno --out sugeno.json
     """
-    settings = DesignSettings(
-        ft_sets=ft_sets,
-        fn_sets=fn_sets,
-        grip_limit_gf=grip_limit_gf,
-        tune=tune,
-        smoothing=smoothing,
-        bootstrap=bootstrap,
-        seed=seed,
-        estimator=estimator.value if estimator is not None else None,
-        kind=kind.value,
-    )
-    check_bootstrap_source(settings, trials is not None)
-    fis_path = fis_out if fis_out is not None else out.with_suffix(".fis")
-    check_output_paths(out, fis_path)
+    from smds_cli.design.build import DesignSettings
+
+    with options_for(SETTING_OPTIONS):
+        settings = DesignSettings(
+            ft_sets=ft_sets,
+            fn_sets=fn_sets,
+            grip_limit_gf=grip_limit_gf,
+            tune=tune,
+            smoothing=smoothing,
+            bootstrap=bootstrap,
+            seed=seed,
+            estimator=estimator.value if estimator is not None else None,
+            kind=kind.value,
+        )
+    _design(human_table, trials, settings, out, fis_out if fis_out is not None else out.with_suffix(".fis"), fmt)
+
+
+def _design(human_table: Path, trials: Path | None, settings, out: Path, fis_path: Path, fmt: OutputFormat) -> None:
+    """Check the outputs, read the tables, design, write the system and show the design."""
+    from smds_cli.design import build
+    from smds_cli.fuzzy.loading import load_fis
+    from smds_cli.paper.layouts import design_layouts
+    from smds_cli.trials.human_table import read_human_table
+    from smds_cli.trials.trial_table import read_trial_table
+
+    words = {
+        build.TRIALS_NEED_BOOTSTRAP: "--trials needs --bootstrap N",
+        build.ESTIMATOR_NEEDS_TRIALS: "--estimator needs --trials",
+        build.USE_QUANTILE: "use --estimator quantile (on a table from smds analyze --estimator quantile)",
+        build.RESAMPLE_SUBJECTS: "--trials gives that",
+    }
+    with options_for(words):
+        build.check_bootstrap_source(settings, trials is not None)
+    build.check_output_paths(out, fis_path, ("--out", "--fis-out"))
     human = read_human_table(human_table)
     trial_table = read_trial_table(trials) if trials is not None else None
     with progress_bar("designing (leave-one-point-out, bootstrap)") as update:
-        design = build_fis(human, settings, load_fis("paper"), update, trial_table)
-    for path in write_system_files(design.system, out, fis_path):
+        design = build.build_fis(human, settings, load_fis("paper"), update, trial_table)
+    for path in build.write_system_files(design.system, out, fis_path):
         consoles.err.print(f"wrote {path}", markup=False)
     for note in design.notes:
-        consoles.err.print(f"note: {note}", markup=False)
-    emit(design.table_gf if fmt is OutputFormat.csv else _tidy(design), design_layouts(design), fmt, None)
+        consoles.err.print(f"note: {in_options(note, words)}", markup=False)
+    layouts = [(in_options(title, words), table) for title, table in design_layouts(design)]
+    emit(design.table_gf if fmt is OutputFormat.csv else _tidy(design), layouts, fmt, None)
 
 
 def _tidy(design) -> dict:

@@ -9,11 +9,6 @@ import typer
 
 from smds_cli.cli.app import FisOption, FormatOption, MarginOutputOption, OutOption, handle_errors
 from smds_cli.cli.console import OutputFormat, emit, inputs
-from smds_cli.datasets import dataset_path
-from smds_cli.fuzzy.loading import load_fis
-from smds_cli.paper.comparison import compare
-from smds_cli.paper.layouts import comparison_layouts
-from smds_cli.trials.human_table import read_human_table
 
 
 @handle_errors
@@ -31,6 +26,12 @@ def compare_command(
 
     Example: smds compare --human reports/analysis/optimum.csv --fis smds.json
     """
+    from smds_cli.datasets import dataset_path
+    from smds_cli.fuzzy.loading import load_fis
+    from smds_cli.paper.comparison import compare
+    from smds_cli.paper.layouts import comparison_layouts
+    from smds_cli.trials.human_table import read_human_table
+
     table = read_human_table(human if human is not None else dataset_path("paper", "human_optimum.csv"))
     result = compare(load_fis(fis), table, output)
     tidy = (

@@ -5,24 +5,27 @@ Part of the CLI package, the only place rich is imported; the library never prin
 from __future__ import annotations
 
 import contextlib
-import enum
 import sys
 from pathlib import Path
-from typing import Literal, get_args
+from typing import TYPE_CHECKING
 
-import pandas as pd
 import typer
-from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-from rich.table import Table
 
-from smds_cli.datasets import datasets_dir
+from smds_cli.cli.choices import (  # noqa: F401 (the commands' choices, imported from here)
+    GripChoice,
+    OlPolicy,
+    OutputFormat,
+    PlotKind,
+    SimulationMode,
+    WeightSource,
+    choices,
+)
 from smds_cli.errors import InputDataError
-from smds_cli.files import write_text_atomic
 from smds_cli.output.labels import label
-from smds_cli.output.tables import Format, render, to_csv, to_json
-from smds_cli.paper import plot_command
-from smds_cli.trials import analysis, optimum
+
+if TYPE_CHECKING:  # pandas and rich load when a command runs, not for --help (cli/choices.py)
+    import pandas as pd
+    from rich.console import Console
 
 
 class _Consoles:
@@ -31,28 +34,18 @@ class _Consoles:
 
     @property
     def out(self) -> Console:
+        from rich.console import Console
+
         return Console(highlight=False, width=None if sys.stdout.isatty() else 160)
 
     @property
     def err(self) -> Console:
+        from rich.console import Console
+
         return Console(stderr=True, highlight=False, soft_wrap=True)
 
 
 consoles = _Consoles()
-
-
-def choices(name: str, literal) -> type[enum.Enum]:
-    """A str Enum (what typer shows as choices) of a library ``Literal``'s values, so the two
-    cannot drift apart."""
-    return enum.Enum(name, {value: value for value in get_args(literal)}, type=str)
-
-
-OutputFormat = choices("OutputFormat", Format)
-GripChoice = choices("GripChoice", analysis.GripChoice)
-WeightSource = choices("WeightSource", analysis.WeightSource)
-OlPolicy = choices("OlPolicy", optimum.OlPolicy)
-SimulationMode = choices("SimulationMode", Literal["lift", "grasp"])
-PlotKind = choices("PlotKind", plot_command.PlotKind)
 
 
 def parse_numbers(text: str | None, option: str, default: tuple[float, ...]) -> tuple[float, ...]:
@@ -80,6 +73,8 @@ def refuse_other_mode_options(mode: str, options_by_mode: dict[str, dict[str, ob
 
 def print_table(table: pd.DataFrame, title: str | None = None) -> None:
     """A displayed (string) table on the terminal."""
+    from rich.table import Table
+
     shown = Table(show_lines=False)
     for column in table.columns:
         shown.add_column(
@@ -98,6 +93,8 @@ SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".md": "markdown", ".tex": "la
 def inputs(*paths: object) -> list[Path]:
     """The command's inputs that are files or folders (a preset name such as ``paper`` is not),
     and the shipped data, none of which an output may write over."""
+    from smds_cli.datasets import datasets_dir
+
     found = [Path(str(p)) for p in paths if p is not None and Path(str(p)).exists()]
     return [*found, datasets_dir()]
 
@@ -112,6 +109,8 @@ def emit(
     """Write the machine table (csv/json) or the people layouts (table/markdown/latex) to the
     terminal or to ``out``, never over one of the ``protected`` inputs. With ``--out`` and no
     ``--format``, the file's suffix chooses (.csv, .json, .md, .tex; otherwise Markdown)."""
+    from smds_cli.files import write_text_atomic
+
     if fmt is OutputFormat.table and out is None:
         for title, layout in layouts:
             print_table(layout, title)
@@ -129,6 +128,10 @@ def output_text(
 ) -> str:
     """What :func:`emit` writes for a format other than the terminal's (table with ``--out``:
     the suffix's format)."""
+    import pandas as pd
+
+    from smds_cli.output.tables import render, to_csv, to_json
+
     if fmt is OutputFormat.table:
         fmt = OutputFormat(SUFFIX_FORMATS.get(out.suffix.lower(), "markdown") if out is not None else "markdown")
     if fmt is OutputFormat.csv:
@@ -149,6 +152,8 @@ def progress_bar(description: str):
     if not console.is_terminal:
         yield lambda done, total: None
         return
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
     with Progress(
         TextColumn("{task.description}"),
         BarColumn(),

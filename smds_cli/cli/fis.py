@@ -11,15 +11,9 @@ import typer
 from smds_cli.cli.app import FormatOption, OutOption, handle_errors
 from smds_cli.cli.console import OutputFormat, choices, consoles, emit, progress_bar
 from smds_cli.cli.console import inputs as console_inputs
-from smds_cli.fuzzy.describe import rule_grid, rules_table, summary_lines, variables_table
-from smds_cli.fuzzy.export import ExportKind, export_system
-from smds_cli.fuzzy.input_checks import OutOfRangePolicy
-from smds_cli.fuzzy.loading import load_fis, save_fis
-from smds_cli.fuzzy.table_eval import evaluate_table
-from smds_cli.output.tables import displayed
 
-OutOfRange = choices("OutOfRange", OutOfRangePolicy)
-ExportChoice = choices("ExportChoice", ExportKind)
+OutOfRange = choices("OutOfRange", "smds_cli.fuzzy.input_checks:OutOfRangePolicy")
+ExportChoice = choices("ExportChoice", "smds_cli.fuzzy.export:ExportKind")
 
 
 @handle_errors
@@ -32,17 +26,42 @@ def fis_show(
 
     Example: smds fis show paper
     """
+    from smds_cli.fuzzy.describe import (
+        rule_grid,
+        rules_table,
+        summary_lines,
+        system_header,
+        terms_frame,
+        variable_records,
+        variables_table,
+    )
+    from smds_cli.fuzzy.loading import load_fis
+
     system = load_fis(system_file)
     grid = rule_grid(system)
+    header = system_header(system)
     layouts = [
+        ("System", _header_layout(header)),
         ("Variables and terms", variables_table(system)),
         ("Rule table (Table 5 layout)", grid) if grid is not None else ("Rules", rules_table(system)),
     ]
     if fmt is OutputFormat.table and out is None:
-        for line in summary_lines(system):
+        for line in summary_lines(system):  # the header in a few lines instead of a table
             consoles.out.print(line, markup=False)
-    tidy = {"variables": variables_table(system), "rules": rules_table(system)}
+        layouts = layouts[1:]
+    if fmt is OutputFormat.csv or (out is not None and out.suffix.lower() == ".csv" and fmt is OutputFormat.table):
+        tidy = terms_frame(system)  # the header's fields on every row, numbers in their own columns
+    else:
+        tidy = {"system": header, "variables": variable_records(system), "rules": rules_table(system)}
     emit(tidy, layouts, fmt, out, console_inputs(system_file))
+
+
+def _header_layout(header: dict):
+    """The system's header as a two-column table for people (Markdown, LaTeX)."""
+    import pandas as pd
+
+    shown = {k: v for k, v in header.items() if k != "description" or v}
+    return pd.DataFrame({"Field": [k.replace("_", " ") for k in shown], "Value": [str(v) for v in shown.values()]})
 
 
 @handle_errors
@@ -54,6 +73,8 @@ def fis_convert(
 
     Example: smds fis convert paper smds.fis
     """
+    from smds_cli.fuzzy.loading import load_fis, save_fis
+
     save_fis(load_fis(source), target, console_inputs(source))
     consoles.err.print(f"wrote {target}", markup=False)
 
@@ -77,6 +98,10 @@ def fis_eval(
 
     Example: smds fis eval paper --inputs cases.csv --format csv --out outputs.csv
     """
+    from smds_cli.fuzzy.loading import load_fis
+    from smds_cli.fuzzy.table_eval import evaluate_table
+    from smds_cli.output.tables import displayed
+
     result = evaluate_table(load_fis(system_file), inputs, out_of_range.value)
     layouts = [("Outputs", displayed(result, {c: 3 for c in result.columns}))]
     emit(result, layouts, fmt, out, console_inputs(system_file, inputs))
@@ -112,6 +137,9 @@ def fis_export(
 
     Example: smds fis export paper --to lut --max-error 1 --out smds_lut.c
     """
+    from smds_cli.fuzzy.export import export_system
+    from smds_cli.fuzzy.loading import load_fis
+
     if max_error is not None and to is not ExportChoice.lut:
         raise typer.BadParameter("applies to --to lut, not --to c", param_hint="--max-error")
     system = load_fis(system_file)

@@ -10,8 +10,6 @@ import typer
 from smds_cli.cli.app import handle_errors
 from smds_cli.cli.console import GripChoice, PlotKind, consoles, progress_bar
 from smds_cli.errors import InputDataError
-from smds_cli.paper.plot_command import draw
-from smds_cli.paper.reproduce import reproduce
 
 
 @handle_errors
@@ -29,6 +27,8 @@ def reproduce_command(
 
     Example: smds reproduce --out reports/paper
     """
+    from smds_cli.paper.reproduce import reproduce
+
     with progress_bar("reproducing: the logs, then each table and figure") as update:
         report = reproduce(out, trials, svg, update)
     for entry in report.agreement:
@@ -53,6 +53,13 @@ def two_names(text: str, option: str) -> tuple[str, str]:
     if len(names) != 2 or not all(names):
         raise InputDataError(f"{option}: expected two input names separated by a comma, but got {text!r}")
     return names
+
+
+def _draw(*args, **kwargs) -> list:
+    """The library's plot command, imported when a figure is drawn (not for --help)."""
+    from smds_cli.paper.plot_command import draw
+
+    return draw(*args, **kwargs)
 
 
 @handle_errors
@@ -95,7 +102,7 @@ def plot(
 
     Example: smds plot surface --fis paper --out surface.png
     """
-    for path in draw(
+    for path in _draw(
         kind.value,
         out,
         fis=fis,

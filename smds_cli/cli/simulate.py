@@ -16,10 +16,6 @@ from smds_cli.cli.console import (
     print_table,
     refuse_other_mode_options,
 )
-from smds_cli.control.closed_loop import GRASP_COFS, GraspSettings, grasp_summary, simulate_grasp
-from smds_cli.control.lifting import PAPER_COFS, PAPER_WEIGHTS_GF, check_cofs, check_lift, simulate_lift
-from smds_cli.fuzzy.loading import load_fis
-from smds_cli.paper.layouts import grasp_layouts, lift_layouts
 
 
 @handle_errors
@@ -49,6 +45,8 @@ def simulate(
 
     Example: smds simulate --mode grasp --cof 0.21 --format csv --out loop.csv
     """
+    from smds_cli.fuzzy.loading import load_fis
+
     grasp_options = {
         "--cof": cof,
         "--initial-grip-gf": initial_grip_gf,
@@ -60,14 +58,31 @@ def simulate(
     refuse_other_mode_options(mode.value, {"lift": {"--weights": weights, "--cofs": cofs}, "grasp": grasp_options})
     system = load_fis(fis)
     if mode is SimulationMode.lift:
-        weights_gf, frictions = check_lift(
-            parse_numbers(weights, "--weights", PAPER_WEIGHTS_GF),
-            parse_numbers(cofs, "--cofs", PAPER_COFS),
-            ("--weights", "--cofs"),
-        )
-        lift = simulate_lift(system, weights_gf, frictions, output)
-        emit(lift, lift_layouts(lift), fmt, out, inputs(fis))
-        return
+        _lift(system, weights, cofs, output, fmt, out, inputs(fis))
+    else:
+        _grasp(system, cof, grasp_options, output, fmt, out, inputs(fis))
+
+
+def _lift(system, weights: str | None, cofs: str | None, output: str | None, fmt, out, protected) -> None:
+    """Tables 7-8 for the weights and CoFs given (default: the paper's)."""
+    from smds_cli.control.lifting import PAPER_COFS, PAPER_WEIGHTS_GF, check_lift, simulate_lift
+    from smds_cli.paper.layouts import lift_layouts
+
+    weights_gf, frictions = check_lift(
+        parse_numbers(weights, "--weights", PAPER_WEIGHTS_GF),
+        parse_numbers(cofs, "--cofs", PAPER_COFS),
+        ("--weights", "--cofs"),
+    )
+    lift = simulate_lift(system, weights_gf, frictions, output)
+    emit(lift, lift_layouts(lift), fmt, out, protected)
+
+
+def _grasp(system, cof: str | None, grasp_options: dict, output: str | None, fmt, out, protected) -> None:
+    """The closed grasp loop at each CoF given, with the options given (default: the paper's)."""
+    from smds_cli.control.closed_loop import GRASP_COFS, GraspSettings, grasp_summary, simulate_grasp
+    from smds_cli.control.lifting import check_cofs
+    from smds_cli.paper.layouts import grasp_layouts
+
     given = {name.lstrip("-").replace("-", "_"): value for name, value in grasp_options.items() if value is not None}
     settings = GraspSettings(**{k: v for k, v in given.items() if k != "cof"})
     series = simulate_grasp(
@@ -76,7 +91,7 @@ def simulate(
     summary = grasp_summary(series, settings)
     layouts = grasp_layouts(series, summary)
     tidy = series if fmt is OutputFormat.csv else {"series": series, "summary": summary}
-    emit(tidy, layouts, fmt, out, inputs(fis))
+    emit(tidy, layouts, fmt, out, protected)
     if out is not None:
         title, table = layouts[0]
         print_table(table, title)  # the per-CoF summary still reaches the terminal

@@ -263,12 +263,12 @@ def parse_controllers(text: str = DEFAULT_CONTROLLERS, output: str | None = None
     """Controllers from a comma list; a name given twice is an error."""
     specs = [s.strip() for s in text.split(",")]
     if not any(specs):
-        raise InputDataError("--controllers: expected at least one controller")
+        raise InputDataError("controllers: expected at least one controller")
     if not all(specs):
-        raise InputDataError(f"--controllers: an empty name in {text!r} (a comma too many?)")
+        raise InputDataError(f"controllers: an empty name in {text!r} (a comma too many?)")
     repeated = sorted({s for s in specs if specs.count(s) > 1})
     if repeated:
-        raise InputDataError(f"--controllers: {repeated[0]!r} is given twice")
+        raise InputDataError(f"controllers: {repeated[0]!r} is given twice")
     return [parse_controller(s, output) for s in specs]
 
 

@@ -17,7 +17,7 @@ The paper drew its sets and 35 rules by hand from 15 human optima (Tables 3-5). 
 4. The table: a least-absolute-deviation fit to the points, non-decreasing along both inputs,
    pulled towards a smooth surface by a smoothing weight (:mod:`smds_cli.design.table_fit`).
 5. The weight: leave-one-point-out over SMOOTHING_GRID (:mod:`smds_cli.design.validation`);
-   ``--tune`` takes the smallest weight instead, the closest fit.
+   ``tune`` takes the smallest weight instead, the closest fit.
 6. Each cell written with the seven sets: one rule, or two with neighbouring sets and weights
    that share the cell's value between them (:mod:`smds_cli.design.output_sets`).
 
@@ -63,19 +63,24 @@ from smds_cli.trials.optimum import OptimumOptions
 from smds_cli.trials.trial_table import TrialTable
 
 DEFAULT_LABEL = "default"
-TUNED_LABEL = "--tune"
+# what check_bootstrap_source's messages begin with, in the settings' names (a CLI maps them to its options)
+TRIALS_NEED_BOOTSTRAP = "a trial table needs bootstrap > 0"
+ESTIMATOR_NEEDS_TRIALS = "an estimator needs a trial table"
+USE_QUANTILE = "use the quantile estimator (on a human table of quantile optima)"
+RESAMPLE_SUBJECTS = "resampling the subjects' trials gives that"
+TUNED_LABEL = "tune"
 SpreadOf = Literal["points", "subjects"]
 SPREAD_TITLES = {
     "points": "Spread of the design over {n} bootstrap resamples of the points: how it depends on which "
-    "points are present (design sensitivity), not the human optima's uncertainty (--trials gives that)",
+    "points are present (design sensitivity), not the human optima's uncertainty "
+    f"({RESAMPLE_SUBJECTS})",
     "subjects": "Spread of the design over {n} bootstrap resamples of the subjects ({estimator} optima of "
     "their trials): the human optima's uncertainty carried through the design",
 }
 LOWEST14_SPREAD_NOTE = (
     "the lowest-14 average of a resample of the subjects sits higher than the table's (a resample "
     "repeats people, so its 14 lowest distinct margins reach further up): read the spread as the "
-    "resampling spread, not a 95 % interval, or use --estimator quantile (on a table from "
-    "smds analyze --estimator quantile)"
+    f"resampling spread, not a 95 % interval, or {USE_QUANTILE}"
 )
 
 
@@ -95,7 +100,7 @@ class MethodFit:
 class Design:
     """A designed SMDS, how it was chosen and how well it fits.
 
-    ``label`` names the method built, one of ``methods``: the default, ``--tune`` and any given
+    ``label`` names the method built, one of ``methods``: the default, ``tune`` and any given
     smoothing side by side. ``table_gf``, ``rule_words`` and ``rule_sources`` have Table 5's
     layout (each cell's Sm in gf; its Sm_s sets and their weights; 'data' where a human point
     fires the cell, 'surface' where only the smooth surface and the layout set it);
@@ -148,7 +153,7 @@ def _method(result: Sweep, points: pd.DataFrame, label: str, index: int) -> Meth
 
 
 def _methods(result: Sweep, points: pd.DataFrame, settings: DesignSettings) -> tuple[tuple[MethodFit, ...], int]:
-    """The default, --tune and (if given) --smoothing fits, and which of them was asked for."""
+    """The default, tuned and (if given) smoothing fits, and which of them was asked for."""
     human = points["sm_gf"].to_numpy(float)
     default = choose_smoothing(result, human, range(len(SMOOTHING_GRID)))
     methods = [
@@ -157,7 +162,7 @@ def _methods(result: Sweep, points: pd.DataFrame, settings: DesignSettings) -> t
     ]
     if settings.smoothing is not None:
         index = result.smoothings.index(settings.smoothing)
-        methods.append(_method(result, points, f"--smoothing {settings.smoothing:g}", index))
+        methods.append(_method(result, points, f"smoothing {settings.smoothing:g}", index))
         return tuple(methods), 2
     return tuple(methods), 1 if settings.tune else 0
 
@@ -204,9 +209,9 @@ def check_bootstrap_source(settings: DesignSettings, with_trials: bool) -> None:
     """Refuse, before anything is read or designed, trials without a bootstrap to resample them
     for, or an estimator without trials to take optima of."""
     if with_trials and not settings.bootstrap:
-        raise DesignError("--trials needs --bootstrap N: the trials are read only to resample their subjects")
+        raise DesignError(f"{TRIALS_NEED_BOOTSTRAP}: the trials are read only to resample their subjects")
     if settings.estimator is not None and not with_trials:
-        raise DesignError("--estimator needs --trials: it takes each point's optimum of the resampled trials")
+        raise DesignError(f"{ESTIMATOR_NEEDS_TRIALS}: it takes each point's optimum of the resampled trials")
 
 
 def _subject_optima(
@@ -300,9 +305,12 @@ def build_fis(
     )
 
 
-def check_output_paths(json_path: str | os.PathLike, fis_path: str | os.PathLike) -> None:
-    """Refuse, before anything is designed or written, output names that cannot be written."""
-    for path, suffix, option in ((Path(json_path), ".json", "--out"), (Path(fis_path), ".fis", "--fis-out")):
+def check_output_paths(
+    json_path: str | os.PathLike, fis_path: str | os.PathLike, names: tuple[str, str] = ("json_path", "fis_path")
+) -> None:
+    """Refuse, before anything is designed or written, output names that cannot be written
+    (``names``: what a message calls the two, such as a command's options)."""
+    for path, suffix, option in ((Path(json_path), ".json", names[0]), (Path(fis_path), ".fis", names[1])):
         if path.suffix.lower() != suffix:
             raise DesignError(f"{option} {path}: expected a {suffix} file name")
         check_output_file(path, option=option, error=DesignError)

@@ -173,7 +173,7 @@ def matched_trials(
             raise InputDataError(
                 f"{table.source}: at {point.weight_gf:g} gf / {point.cof:g} its {margins.size} ok trial(s) give a "
                 f"{estimator} optimum of {optimum:.2f} gf, but the human table has {point.sm_gf:.2f} gf from "
-                f"{point.n_used:g}: the two must come from one smds analyze run (--lowest 14, --resolution-gf 1, "
-                "no --keep-implausible) and --estimator must be that run's"
+                f"{point.n_used:g}: the two must come from one analysis (lowest 14, resolution_gf 1, "
+                "keep_implausible off) and the estimator must be that analysis's"
             )
     return ok

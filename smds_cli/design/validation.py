@@ -19,7 +19,7 @@ from smds_cli.fuzzy.system import FuzzySystem
 from smds_cli.trials.margins import safety_margin_pct
 
 SMOOTHING_GRID = (0.5, 1.0, 2.0, 4.0, 8.0)  # the weights leave-one-point-out chooses among
-TUNED_SMOOTHING = 0.1  # --tune: the closest fit to the points that the monotone layout allows
+TUNED_SMOOTHING = 0.1  # tune: the closest fit to the points that the monotone layout allows
 SPREAD_LEVELS = (0.025, 0.975)  # the spread of the bootstrap designs is their central 95 %
 
 Progress = Callable[[int, int], None] | None

@@ -98,3 +98,59 @@ def summary_lines(system: FuzzySystem) -> list[str]:
     if system.description:
         lines.append(system.description)
     return lines
+
+
+def system_header(system: FuzzySystem) -> dict[str, object]:
+    """What a methods section names: the system's name, type, sizes and methods (its FIS header)."""
+    return {
+        "name": system.name,
+        "type": system.type,
+        "inputs": len(system.inputs),
+        "outputs": len(system.outputs),
+        "rules": len(system.rules),
+        "and_method": system.and_method,
+        "or_method": system.or_method,
+        "implication": system.implication,
+        "aggregation": system.aggregation,
+        "defuzzification": system.defuzzification,
+        "points": system.points,
+        "description": system.description,
+    }
+
+
+def variable_records(system: FuzzySystem) -> list[dict[str, object]]:
+    """Each variable with its range and terms as numbers (for JSON): range [low, high], params a list."""
+    records = []
+    for role, variables in (("input", system.inputs), ("output", system.outputs)):
+        for variable in variables:
+            terms = [
+                {"name": t.name, "label": t.label, "shape": t.shape, "params": [float(p) for p in t.params]}
+                for t in variable.terms
+            ]
+            records.append(
+                {
+                    "name": variable.name,
+                    "role": role,
+                    "unit": variable.unit,
+                    "range": [float(v) for v in variable.range],
+                    "terms": terms,
+                }
+            )
+    return records
+
+
+def terms_frame(system: FuzzySystem) -> pd.DataFrame:
+    """One row per term with numbers in columns (for CSV): the header's fields, the variable's
+    range_low and range_high, the term's param_1, param_2, ... (empty past a shape's count)."""
+    header = {k: v for k, v in system_header(system).items() if k not in ("inputs", "outputs", "rules", "description")}
+    header = {"system": header.pop("name"), **header}
+    rows = []
+    for variable in variable_records(system):
+        shown = {"variable": variable["name"], "role": variable["role"], "unit": variable["unit"]}
+        shown |= {"range_low": variable["range"][0], "range_high": variable["range"][1]}
+        for term in variable["terms"] or [{"name": "", "label": "", "shape": "", "params": []}]:
+            params = {f"param_{k}": p for k, p in enumerate(term["params"], start=1)}
+            rows.append(
+                {**header, **shown, "term": term["name"], "label": term["label"], "shape": term["shape"], **params}
+            )
+    return pd.DataFrame(rows)

@@ -77,7 +77,7 @@ def test_summaries_are_whole_sentences_and_usage_lines_plain(run):
 
 
 def test_ctrl_c_is_one_line_and_exit_130(run, monkeypatch):
-    import smds_cli.cli.simulate as command
+    import smds_cli.control.lifting as command  # the CLI imports it when the command runs (issue 21)
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt

@@ -64,7 +64,7 @@ def test_build_fis_json_reports_both_methods_and_monotonicity(run, tmp_path):
     result = run("build-fis", PAPER_TABLE, "--out", tmp_path / "s.json", "--format", "json")
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
-    assert [m["label"] for m in data["methods"]] == ["default", "--tune"]
+    assert [m["label"] for m in data["methods"]] == ["default", "tune"]
     assert data["fit"]["mean_abs_error_gf"] <= data["paper_fit"]["mean_abs_error_gf"]
     assert [row["monotone"] for row in data["monotonicity"]] == [True, False]
     built = [row for row in data["resolution"] if row["system"] == "built"]
@@ -137,10 +137,10 @@ def test_trials_that_do_not_match_give_one_line(run, tmp_path, demo_analysis):
     [
         (["--fis-out", "b.txt"], "--fis-out b.txt: expected a .fis file name"),
         (["--out", "a.fis"], "--out a.fis: expected a .json file name"),
-        (["--tune", "--smoothing", "2"], "give one of them"),
-        (["--smoothing", "-1"], "smoothing must be a positive number"),
-        (["--fn-sets", "2"], "fn_sets must be at least 3"),
-        (["--bootstrap", "1000000000"], "bootstrap must be at most 100,000 resamples"),
+        (["--tune", "--smoothing", "2"], "--tune and --smoothing both choose the smoothing: give one of them"),
+        (["--smoothing", "-1"], "--smoothing must be a positive number"),
+        (["--fn-sets", "2"], "--fn-sets must be at least 3"),
+        (["--bootstrap", "1000000000"], "--bootstrap must be at most 100,000 resamples"),
         (["--trials", "absent.csv"], "--trials needs --bootstrap N"),
         (["--bootstrap", "5", "--estimator", "quantile"], "--estimator needs --trials"),
         (["--bootstrap", "5", "--trials", "absent.csv", "--out", "a.fis"], "--out a.fis: expected a .json file name"),

@@ -314,7 +314,7 @@ def test_identical_subjects_give_zero_spread(human, paper_system):
     assert spread["sd_sm_gf"].to_numpy() == pytest.approx(np.zeros(15), abs=1e-9)  # the mean's last bit
     for column in ("mean_sm_gf", "low_sm_gf", "high_sm_gf"):
         assert spread[column].to_numpy() == pytest.approx(predicted, abs=1e-9)
-    assert design.notes and "--estimator quantile" in design.notes[0]
+    assert design.notes and "use the quantile estimator" in design.notes[0]
 
 
 def test_the_subject_spread_is_seeded_and_takes_the_estimator(human, paper_system):
@@ -355,9 +355,9 @@ def test_a_point_missing_from_a_resample_is_left_out_of_its_table(human):
 def test_trials_that_are_not_the_tables_are_refused(human):
     trials = paper_trials(human)
     table = human.assign(sm_gf=human["sm_gf"] + 0.4)
-    with pytest.raises(DesignError, match=r"--trials needs --bootstrap N"):
+    with pytest.raises(DesignError, match=r"a trial table needs bootstrap > 0"):
         build_fis(table, DesignSettings(), trials=trials)
-    with pytest.raises(DesignError, match=r"--estimator needs --trials"):
+    with pytest.raises(DesignError, match=r"an estimator needs a trial table"):
         build_fis(table, DesignSettings(bootstrap=5, estimator="quantile"))
     with pytest.raises(DesignError, match="estimator must be one of lowest14, quantile"):
         DesignSettings(estimator="median")
@@ -371,7 +371,7 @@ def test_trials_that_are_not_the_tables_are_refused(human):
         match=r"300 gf / 0.75 its 70 ok trial\(s\) give a lowest14 optimum of 33.40 gf, but the human table has 33.00",
     ):
         build_fis(human, settings, trials=trials)
-    with pytest.raises(InputDataError, match=r"give a quantile optimum .* --estimator must be that run's"):
+    with pytest.raises(InputDataError, match=r"give a quantile optimum .* the estimator must be that analysis's"):
         build_fis(table, DesignSettings(bootstrap=5, estimator="quantile"), trials=trials)
     fewer = table.assign(n_used=69)
     with pytest.raises(InputDataError, match=r"70 ok trial\(s\) .* from 69"):

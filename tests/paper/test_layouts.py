@@ -34,8 +34,8 @@ def test_design_layouts_put_the_methods_side_by_side(paper_system):
         "figure",
         "default, in-sample",
         "default, leave-one-out",
-        "--tune, in-sample",
-        "--tune, leave-one-out",
+        "tune, in-sample",
+        "tune, leave-one-out",
         "paper's SMDS, in-sample",
     ]
     surface = next(table for title, table in layouts.items() if title.startswith("Output surface"))
