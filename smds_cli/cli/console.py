@@ -21,7 +21,6 @@ from smds_cli.cli.choices import (  # noqa: F401 (the commands' choices, importe
     choices,
 )
 from smds_cli.errors import InputDataError
-from smds_cli.output.labels import label
 
 if TYPE_CHECKING:  # pandas and rich load when a command runs, not for --help (cli/choices.py)
     import pandas as pd
@@ -30,13 +29,15 @@ if TYPE_CHECKING:  # pandas and rich load when a command runs, not for --help (c
 
 class _Consoles:
     """Consoles made when used, so that they write to the sys.stdout / sys.stderr of the moment;
-    tables piped to a file get a wide page instead of being cut to 80 columns."""
+    piped output is as wide as ``COLUMNS`` says, or a wide page when it says nothing."""
 
     @property
     def out(self) -> Console:
         from rich.console import Console
 
-        return Console(highlight=False, width=None if sys.stdout.isatty() else 160)
+        from smds_cli.cli.terminal import page_width
+
+        return Console(highlight=False, width=None if sys.stdout.isatty() else page_width() or 160)
 
     @property
     def err(self) -> Console:
@@ -72,19 +73,10 @@ def refuse_other_mode_options(mode: str, options_by_mode: dict[str, dict[str, ob
 
 
 def print_table(table: pd.DataFrame, title: str | None = None) -> None:
-    """A displayed (string) table on the terminal."""
-    from rich.table import Table
+    """A displayed (string) table on the terminal, fitted to its width (cli/terminal.py)."""
+    from smds_cli.cli.terminal import print_table as fitted
 
-    shown = Table(show_lines=False)
-    for column in table.columns:
-        shown.add_column(
-            label(column), justify="left" if table[column].dtype == object and column == table.columns[0] else "right"
-        )
-    for row in table.itertuples(index=False):
-        shown.add_row(*[str(v) for v in row])
-    if title:  # a line of its own: rich would wrap a title to the table's width
-        consoles.out.print(title, markup=False, highlight=False, soft_wrap=True)
-    consoles.out.print(shown)
+    fitted(table, title, consoles.out)
 
 
 SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".md": "markdown", ".tex": "latex"}

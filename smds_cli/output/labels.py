@@ -64,6 +64,7 @@ LABELS: dict[str, str] = {
     "human_ci_gf": "Human bootstrap interval (gf)",
     "ci_low_gf": "95 % CI from (gf)",
     "ci_high_gf": "95 % CI to (gf)",
+    "ci_gf": "95 % bootstrap interval (gf)",
     # the design (smds build-fis)
     "set": "Set",
     "sets": "Sets",

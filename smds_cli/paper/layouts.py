@@ -21,12 +21,42 @@ from smds_cli.trials.analysis import Analysis
 Layouts = list[tuple[str, pd.DataFrame]]
 
 
+def _point_layout(optimum: pd.DataFrame) -> tuple[str, pd.DataFrame] | None:
+    """Each point's optimum with its bootstrap interval, and the points' notes (such as fewer
+    distinct margins than the lowest-N average takes), when there are any; else None."""
+    has_interval = "ci_low_gf" in optimum and optimum["ci_low_gf"].notna().any()
+    notes = optimum["note"].fillna("").astype(str) if "note" in optimum else pd.Series("", index=optimum.index)
+    if not has_interval and not (notes != "").any():
+        return None
+    rows = optimum if has_interval else optimum[notes != ""]
+    table = pd.DataFrame(
+        {
+            "weight_gf": [display(v) for v in rows["weight_gf"]],
+            "cof": [display(v, 2) for v in rows["cof"]],
+            "status": rows["status"].astype(str).to_list(),
+            "sm_gf": [display(v, 1) for v in rows["sm_gf"]],
+        }
+    )
+    if has_interval:
+        table["ci_gf"] = [_interval_text(lo, hi, 1) for lo, hi in zip(rows["ci_low_gf"], rows["ci_high_gf"])]
+        title = "Each point's optimum Sm (gf) with its 95 % bootstrap interval over the subjects"
+    else:
+        title = "Notes on the points"
+    if (notes[rows.index] != "").any():
+        table["note"] = notes[rows.index].to_list()
+    return title, table
+
+
 def analysis_layouts(analysis: Analysis) -> Layouts:
-    """Tables 3 and 4 as the paper lays them out, and the rejected trials by reason."""
+    """Tables 3 and 4 as the paper lays them out, each point's bootstrap interval and notes when
+    there are any, and the rejected trials by reason."""
     layouts = [
         ("Optimum safety margins Sm (gf) (Table 3)", grid(analysis.optimum, "sm_gf", status="status")),
         ("Optimum safety margin rates Sm% (Table 4)", grid(analysis.optimum, "sm_pct", status="status")),
     ]
+    points = _point_layout(analysis.optimum)
+    if points is not None:
+        layouts.append(points)
     rejected = analysis.rejected
     if not rejected.empty:
         summary = (
