@@ -11,7 +11,7 @@ def test_simulate_lift_prints_tables_7_and_8(run):
     assert result.exit_code == 0, result.output
     assert "Table 7" in result.stdout and "Table 8" in result.stdout
     # Table 7's CoF 0.07 row; * marks the cells whose slip grip is past the SMDS's Fn_s range.
-    assert "│ 0.07 │    180 │   257* │   257* │   257* │" in result.stdout
+    assert "| 0.07 | 180 | 257* | 257* | 257* |" in result.stdout  # piped without COLUMNS: Markdown (issue 21)
     assert "(Fn_s) is past the SMDS's input range" in result.stdout
     assert result.stderr == ""  # a default run is quiet
 
