@@ -22,6 +22,7 @@ if TYPE_CHECKING:
 MIN_WIDTH = 20  # a COLUMNS below this is taken for a mistake: the text is plain instead
 EDGE = 1  # the table's left border
 PER_COLUMN = 3  # a column's padding either side and its right border
+COMFORTABLE = 7  # a column narrower than this (and than its text) is cut into parts first
 
 
 def page_width() -> int | None:
@@ -38,12 +39,17 @@ def _longest_word(text: str) -> int:
     return max((len(word) for word in str(text).split()), default=0)
 
 
-def needed_widths(table: pd.DataFrame) -> list[int]:
-    """Each column's narrowest width without cutting a word: its longest word, header or cell."""
-    return [
+def needed_widths(table: pd.DataFrame, comfortable: bool = False) -> list[int]:
+    """Each column's narrowest width without cutting a word: its longest word, header or cell;
+    ``comfortable``: at least COMFORTABLE too (or its natural width if less), so that a header
+    in words wraps onto a few lines, not one word a line."""
+    needed = [
         max([_longest_word(label(column)), *(_longest_word(v) for v in table[column])], default=1) or 1
         for column in table.columns
     ]
+    if not comfortable:
+        return needed
+    return [max(n, min(w, COMFORTABLE)) for n, w in zip(needed, natural_widths(table))]
 
 
 def key_columns(table: pd.DataFrame) -> int:
@@ -63,7 +69,10 @@ def column_widths(table: pd.DataFrame, width: int) -> list[int] | None:
     """Widths for the columns within ``width`` with no word cut: each at its natural width if
     all fit, else the widest narrowed first, none below its longest word; None if they cannot."""
     room = width - EDGE - PER_COLUMN * table.shape[1]
-    needed, widths = needed_widths(table), natural_widths(table)
+    widths = natural_widths(table)
+    needed = needed_widths(table, comfortable=True)
+    if sum(needed) > room:
+        needed = needed_widths(table)
     if sum(needed) > room:
         return None
     while sum(widths) > room:
@@ -75,9 +84,9 @@ def column_widths(table: pd.DataFrame, width: int) -> list[int] | None:
 def fit_to_width(table: pd.DataFrame, width: int) -> list[pd.DataFrame]:
     """The table, or parts of its columns each repeating the key columns, that fit ``width``
     columns of a boxed table at their narrowest (one data column per part at the least)."""
-    if column_widths(table, width) is not None:
+    needed = needed_widths(table, comfortable=True)
+    if EDGE + sum(w + PER_COLUMN for w in needed) <= width:
         return [table]
-    needed = needed_widths(table)
     keys = key_columns(table)
     room = width - EDGE - sum(w + PER_COLUMN for w in needed[:keys])
     parts: list[list[int]] = [[]]
