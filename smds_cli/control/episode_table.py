@@ -118,7 +118,10 @@ def read_episode_table(path: str | os.PathLike) -> pd.DataFrame:
     table = read_csv_table(path, InputDataError, TEXT_COLUMNS)
     missing = [c for c in EPISODE_COLUMNS if c not in table.columns]
     if missing:
-        raise InputDataError(f"{path}: missing column(s) {', '.join(missing)} (expected smds benchmark --episodes-out)")
+        raise InputDataError(
+            f"{path}: missing column(s) {', '.join(missing)} "
+            "(expected a benchmark's episode rows, one per controller and episode)"
+        )
     if table.empty:
         raise InputDataError(f"{path}: no episode rows")
     for column in FLAG_COLUMNS:
