@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -19,17 +19,13 @@ from smds_cli.cli.console import (
     progress_bar,
 )
 from smds_cli.errors import InputDataError, SmdsError
-from smds_cli.files import check_output_folder
-from smds_cli.output.tables import grid
-from smds_cli.paper.layouts import analysis_layouts
-from smds_cli.trials import defaults, optimum
-from smds_cli.trials.analysis import Analysis, AnalysisOptions, analyse_trial_set, write_analysis
-from smds_cli.trials.synth import SynthSettings, synthesize
-from smds_cli.trials.traces import TraceShape
-from smds_cli.trials.units import ForceUnit, in_unit
+from smds_cli.trials import defaults  # plain constants: light enough for --help
 
-ShapeChoice = choices("ShapeChoice", TraceShape)
-UnitChoice = choices("UnitChoice", ForceUnit)
+if TYPE_CHECKING:  # the library loads when a command runs, not for --help (cli/choices.py)
+    from smds_cli.trials.analysis import Analysis
+
+ShapeChoice = choices("ShapeChoice", "smds_cli.trials.traces:TraceShape")
+UnitChoice = choices("UnitChoice", "smds_cli.trials.units:ForceUnit")
 SHOWN = 20  # rejected trials listed one by one on stderr
 FLAGS = {"baseline_s": "--baseline-s", "hold_s": "--hold-s", "limit_gf": "--limit-gf", "grip": "--grip"}
 FLAGS |= {"weight_tolerance": "--weight-tolerance", "bootstrap": "--bootstrap", "lowest": "--lowest"}
@@ -65,6 +61,10 @@ def _report(result: Analysis, out: Path | None) -> None:
 def _newton_layouts(result: Analysis) -> list:
     """Tables 3 and 4 and the trial counts with every force in N: the weights across and the
     optima of Table 3 (Sm% has no unit)."""
+    from smds_cli.output.tables import grid
+    from smds_cli.paper.layouts import analysis_layouts
+    from smds_cli.trials.units import in_unit
+
     layouts = analysis_layouts(result)
     table = result.optimum.copy()
     table["sm_gf"] = in_unit(table[["sm_gf"]], "N")["sm_N"]
@@ -90,7 +90,7 @@ def _option_error(error: SmdsError) -> InputDataError:
     return InputDataError(text)
 
 
-EstimatorChoice = choices("EstimatorChoice", optimum.Estimator)
+EstimatorChoice = choices("EstimatorChoice", "smds_cli.trials.optimum:Estimator")
 EstimatorOption = Annotated[
     EstimatorChoice,
     typer.Option(help="A point's optimum: the paper's lowest-14 average, or the robust 20th percentile."),
@@ -169,6 +169,11 @@ def analyze(
 
     Example: smds analyze datasets/demo --out reports/analysis
     """
+    from smds_cli.files import check_output_folder
+    from smds_cli.paper.layouts import analysis_layouts
+    from smds_cli.trials.analysis import AnalysisOptions, analyse_trial_set, write_analysis
+    from smds_cli.trials.units import in_unit
+
     try:
         options = AnalysisOptions(baseline_s=baseline_s, hold_s=hold_s, weight_tolerance=weight_tolerance,
                                   keep_implausible=keep_implausible, grip=grip.value, weight_source=weight_source.value,
@@ -208,6 +213,8 @@ def synth(
 
     Example: smds synth /tmp/demo --rate-hz 1000 --seed 1
     """
+    from smds_cli.trials.synth import SynthSettings, synthesize
+
     settings = SynthSettings(
         seed=seed,
         rate_hz=rate_hz,

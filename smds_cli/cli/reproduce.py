@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, get_args
 
 import typer
 
@@ -11,8 +11,6 @@ from smds_cli.cli.app import handle_errors
 from smds_cli.cli.console import GripChoice, PlotKind, choices, consoles, progress_bar
 from smds_cli.errors import InputDataError
 from smds_cli.output.figure_files import DEFAULT_DPI, FigureFormat, FigureLook
-from smds_cli.paper.plot_command import draw
-from smds_cli.paper.reproduce import reproduce
 
 
 @handle_errors
@@ -30,6 +28,8 @@ def reproduce_command(
 
     Example: smds reproduce --out reports/paper
     """
+    from smds_cli.paper.reproduce import reproduce
+
     with progress_bar("reproducing: the logs, then each table and figure") as update:
         report = reproduce(out, trials, svg, update)
     for entry in report.agreement:
@@ -52,7 +52,7 @@ ShownOutputOption = Annotated[
 ]
 
 
-FigureFormatChoice = choices("FigureFormatChoice", FigureFormat)
+FigureFormatChoice = choices("FigureFormatChoice", get_args(FigureFormat))
 DpiOption = Annotated[int, typer.Option(help="Resolution of a PNG (and of images inside an SVG or PDF).")]
 SizeOption = Annotated[
     str | None, typer.Option(metavar="W,H", help="Figure size in inches, width,height (default: each kind's own).")
@@ -90,6 +90,13 @@ def two_names(text: str, option: str) -> tuple[str, str]:
     if len(names) != 2 or not all(names):
         raise InputDataError(f"{option}: expected two input names separated by a comma, but got {text!r}")
     return names
+
+
+def _draw(*args, **kwargs) -> list:
+    """The library's plot command, imported when a figure is drawn (not for --help)."""
+    from smds_cli.paper.plot_command import draw
+
+    return draw(*args, **kwargs)
 
 
 @handle_errors
@@ -140,7 +147,7 @@ def plot(
 
     Example: smds plot loop --quantity sm_pct --size 3.5,2.6 --format svg --out fig13
     """
-    written = draw(kind.value, out, fis=fis, variable=variable, series=series, quantity=quantity, human=human,
+    written = _draw(kind.value, out, fis=fis, variable=variable, series=series, quantity=quantity, human=human,
                    trials=trials, trial_id=trial_id, weight_gf=weight_gf, cof=cof, episodes=episodes,
                    baseline_s=baseline_s, hold_s=hold_s, grip=None if grip is None else grip.value,
                    inputs=None if inputs is None else two_names(inputs, "--inputs"), output=output,
