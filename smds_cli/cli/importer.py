@@ -10,7 +10,6 @@ import typer
 from smds_cli.cli.app import handle_errors
 from smds_cli.cli.console import consoles, progress_bar
 from smds_cli.errors import InputDataError
-from smds_cli.trials.way_eeg_gal import import_way_eeg_gal
 
 import_app = typer.Typer(
     help="Import other laboratories' recordings as smds trial sets.",
@@ -49,6 +48,8 @@ def way_eeg_gal(
 
     Example: smds import way-eeg-gal WS_P1_S1.mat WS_P1_S2.mat --out p1 --cof sandpaper=1.2,suede=0.8,silk=0.35
     """
+    from smds_cli.trials.way_eeg_gal import import_way_eeg_gal  # scipy: loaded when the command runs
+
     surfaces = parse_cof(cof)
     with progress_bar("reading series") as update:
         result = import_way_eeg_gal(ws_files, out, surfaces, update)

@@ -6,7 +6,8 @@ import pandas as pd
 
 from smds_cli.errors import SystemDefinitionError
 from smds_cli.fuzzy.fis_file import format_number
-from smds_cli.fuzzy.system import FuzzySystem, Variable, check_named_text
+from smds_cli.fuzzy.rule_words import check_named_text
+from smds_cli.fuzzy.system import FuzzySystem, Variable
 
 
 def short_number(value: float) -> str:

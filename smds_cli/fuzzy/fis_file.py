@@ -29,7 +29,8 @@ from smds_cli.files import write_text_atomic
 from smds_cli.fuzzy.fis_sections import FisFileWarning, Section, numbered_sections, quoted, split_sections, warn_file
 from smds_cli.fuzzy.matlab_values import excerpt, parse_matrix, parse_values, whole_number
 from smds_cli.fuzzy.membership import PARAMETER_COUNT
-from smds_cli.fuzzy.system import MAX_TEXT_CHARS, FuzzySystem, Rule, Term, Variable, name_problems
+from smds_cli.fuzzy.rule_words import MAX_TEXT_CHARS
+from smds_cli.fuzzy.system import FuzzySystem, Rule, Term, Variable, name_problems
 from smds_cli.fuzzy.text_files import read_system_text
 
 __all__ = ["FisFileWarning", "dumps", "format_number", "loads", "read_fis", "write_fis"]

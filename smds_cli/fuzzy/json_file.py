@@ -36,7 +36,7 @@ from typing import Any
 
 from smds_cli.errors import FisFormatError, SmdsError, brief_names
 from smds_cli.files import write_text_atomic
-from smds_cli.fuzzy import system as records
+from smds_cli.fuzzy.rule_words import check_named_text
 from smds_cli.fuzzy.system import MAX_POINTS, MAX_RULE_CELLS, MIN_POINTS, FuzzySystem, Rule, Term, Variable
 from smds_cli.fuzzy.text_files import read_system_text
 
@@ -361,7 +361,7 @@ def dumps(system: FuzzySystem) -> str:
     """The system as JSON text, two-space indented, ending in a newline; refused before it is
     made when its rules, written with names, would pass MAX_TEXT_CHARS (smds reads no larger
     system file)."""
-    records.check_named_text(system, "as smds JSON its rules", FisFormatError)
+    check_named_text(system, "as smds JSON its rules", FisFormatError)
     return json.dumps(system_to_dict(system), indent=2, ensure_ascii=False) + "\n"
 
 

@@ -21,6 +21,7 @@ from smds_cli.fuzzy.compiled import CompiledSystem, compile_system
 from smds_cli.fuzzy.inference import Evaluation, evaluate
 from smds_cli.fuzzy.input_checks import OutOfRangePolicy
 from smds_cli.fuzzy.membership import MAX_MAGNITUDE, SUGENO_SHAPES, is_real_number, membership, parameter_problems
+from smds_cli.fuzzy.rule_words import rule_text
 
 SystemType = Literal["mamdani", "sugeno"]
 AndMethod = Literal["min", "prod"]
@@ -47,9 +48,8 @@ MAX_SAMPLE_CELLS = 20_000_000
 # A name is written wherever a rule uses its variable or term (smds JSON, rules in words), so a
 # name of a megabyte in a file of thousands of rules would write gigabytes: names are at most
 # MAX_NAME_CHARS long (MATLAB's own identifiers stop at 63), and text written with names is
-# measured before it is made (MAX_TEXT_CHARS, what smds reads back as a system file).
+# measured before it is made (MAX_TEXT_CHARS, in rule_words).
 MAX_NAME_CHARS = 200
-MAX_TEXT_CHARS = 50_000_000
 DEFUZZIFICATION: dict[str, tuple[str, ...]] = {
     "mamdani": ("centroid", "bisector", "mom", "som", "lom"),
     "sugeno": ("wtaver", "wtsum"),
@@ -232,46 +232,6 @@ class FuzzySystem:
     def rule_text(self, rule: Rule) -> str:
         """A rule in words: 'IF Ft_s is MW AND Fn_s is MH THEN Sm_s is MM (1)'."""
         return rule_text(self, rule)
-
-
-def _literal(variable: Variable, index: int) -> str:
-    term = variable.terms[abs(index) - 1].name
-    if term in variable.repeated_names:  # MATLAB allows repeated names
-        term = f"{term} (set {abs(index)})"
-    return f"{variable.name} is {'not ' if index < 0 else ''}{term}"
-
-
-def rule_text(system: FuzzySystem, rule: Rule) -> str:
-    """A rule written with names, as MATLAB's rule editor shows it."""
-    joiner = " AND " if rule.connective == "and" else " OR "
-    conditions = [_literal(v, i) for v, i in zip(system.inputs, rule.antecedent) if i != 0]
-    results = [_literal(v, i) for v, i in zip(system.outputs, rule.consequent) if i != 0]
-    weight = f"{rule.weight:g}"
-    return f"IF {joiner.join(conditions) or 'always'} THEN {', '.join(results)} ({weight})"
-
-
-def named_rules_chars(system: FuzzySystem, per_literal: int = 20, per_rule: int = 120) -> int:
-    """About how many characters the rules take written with names (a variable's name and its
-    term's per literal, ``per_literal`` more for quotes and layout, ``per_rule`` per rule): known
-    before any of it is written."""
-    total = per_rule * len(system.rules)
-    for variables, side in ((system.inputs, 0), (system.outputs, 1)):
-        for k, variable in enumerate(variables):
-            lengths = [len(variable.name) + len(term.name) + per_literal for term in variable.terms]
-            for rule in system.rules:
-                index = (rule.antecedent, rule.consequent)[side][k]
-                total += lengths[abs(index) - 1] if index else 0
-    return total
-
-
-def check_named_text(system: FuzzySystem, what: str, error: type) -> None:
-    """Refuse to write ``what`` (the rules with names) past MAX_TEXT_CHARS, saying how long."""
-    size = named_rules_chars(system)
-    if size > MAX_TEXT_CHARS:
-        raise error(
-            f"{system.name!r}: {what} would be about {size:,} characters, more than the {MAX_TEXT_CHARS:,} "
-            "smds writes (its names are repeated in every rule)"
-        )
 
 
 def name_problems(what: str, name: object) -> list[str]:

@@ -219,17 +219,18 @@ def test_rules_naming_one_of_many_terms_are_read_written_and_described_in_linear
 def test_text_written_with_names_is_measured_before_it_is_made(monkeypatch):
     # 40,000 rules naming two 200-character variables and terms: about 38 million characters as
     # JSON or as rules in words, under the 50 million; with a limit of 1 million both are refused.
-    from smds_cli.fuzzy import system as records
+    from smds_cli.fuzzy import rule_words
     from smds_cli.fuzzy.describe import rules_table
+    from smds_cli.fuzzy.rule_words import named_rules_chars
 
     terms = tuple(Term(f"{k:03d}" + "t" * 197, "trimf", (k - 1.0, k, k + 1.0)) for k in range(200))
     x, y = Variable("x" * 200, (0.0, 200.0), terms), Variable("y" * 200, (0.0, 200.0), terms)
     rules = tuple(Rule((k % 200 + 1,), (k % 199 + 1,)) for k in range(40_000))
     system = FuzzySystem("long", "mamdani", (x,), (y,), rules)
-    size = records.named_rules_chars(system)
-    assert 30e6 < size < records.MAX_TEXT_CHARS
+    size = named_rules_chars(system)
+    assert 30e6 < size < rule_words.MAX_TEXT_CHARS
     assert len(json_file.dumps(system)) <= size  # the estimate is an upper bound
-    monkeypatch.setattr(records, "MAX_TEXT_CHARS", 1_000_000)
+    monkeypatch.setattr(rule_words, "MAX_TEXT_CHARS", 1_000_000)
     with pytest.raises(FisFormatError, match="as smds JSON its rules would be about .* more than the 1,000,000"):
         json_file.dumps(system)
     with pytest.raises(SystemDefinitionError, match="its rules in words would be about"):
