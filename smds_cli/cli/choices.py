@@ -10,6 +10,7 @@ drift apart unnoticed.
 from __future__ import annotations
 
 import enum
+from typing import Any
 
 # the library's Literal types, by their home
 CHOICES: dict[str, tuple[str, ...]] = {
@@ -49,7 +50,7 @@ DEFAULTS: dict[str, object] = {
 }
 
 
-def choices(name: str, values: tuple[str, ...] | str) -> type[enum.Enum]:
+def choices(name: str, values: tuple[str, ...] | str) -> Any:  # an Enum made at run time
     """A str Enum (what typer shows as choices) of a library ``Literal``'s values, given as
     the values or as the Literal's home in :data:`CHOICES`."""
     if isinstance(values, str):
@@ -57,7 +58,7 @@ def choices(name: str, values: tuple[str, ...] | str) -> type[enum.Enum]:
     return enum.Enum(name, {value: value for value in values}, type=str)
 
 
-def default(home: str) -> object:
+def default(home: str) -> Any:
     """A library constant by its home in :data:`DEFAULTS`."""
     return DEFAULTS[home]
 

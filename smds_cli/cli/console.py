@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import contextlib
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -96,7 +97,7 @@ def emit(
     layouts: list[tuple[str, pd.DataFrame]],
     fmt: OutputFormat,
     out: Path | None,
-    protected: list[Path] = (),
+    protected: Sequence[Path] = (),
 ) -> None:
     """Write the machine table (csv/json) or the people layouts (table/markdown/latex) to the
     terminal or to ``out``, never over one of the ``protected`` inputs. With ``--out`` and no

@@ -47,7 +47,7 @@ def simulate(
     """
     from smds_cli.fuzzy.loading import load_fis
 
-    grasp_options = {
+    grasp_options: dict[str, object] = {
         "--cof": cof,
         "--initial-grip-gf": initial_grip_gf,
         "--step-s": step_s,

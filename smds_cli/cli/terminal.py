@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 import sys
 import textwrap
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 from smds_cli.output.labels import label
 
@@ -104,11 +104,12 @@ def fit_to_width(table: pd.DataFrame, width: int) -> list[pd.DataFrame]:
 def _rich_table(table: pd.DataFrame, width: int):
     from rich.table import Table
 
-    widths = column_widths(table, width) or [None] * table.shape[1]  # None: a word longer than the page
+    found = column_widths(table, width)
+    widths: list[int | None] = list(found) if found else [None] * table.shape[1]  # None: a word past the page
     shown = Table(show_lines=False)
     for column, column_width in zip(table.columns, widths):
         first_text = table[column].dtype == object and column == table.columns[0]
-        justify = "left" if first_text else "right"
+        justify: Literal["left", "right"] = "left" if first_text else "right"
         shown.add_column(label(column), justify=justify, overflow="fold", width=column_width)
     for row in table.itertuples(index=False):
         shown.add_row(*[str(v) for v in row])

@@ -82,7 +82,7 @@ def _series(steps: list[tuple[np.ndarray, int, float, np.ndarray, np.ndarray, np
 
 def simulate_grasp(
     system: FuzzySystem,
-    cofs: Sequence[float] = GRASP_COFS,
+    cofs: Sequence[float] | np.ndarray = GRASP_COFS,
     settings: GraspSettings = GraspSettings(),
     progress: Callable[[int], None] | None = None,
     output: str | None = None,

@@ -37,7 +37,9 @@ def _shown(value: float) -> str:
     return text[:-2] if text.endswith(".0") else text
 
 
-def check_positive(values: Sequence[float], what: str, largest: float = np.inf, unit: str = "") -> np.ndarray:
+def check_positive(
+    values: Sequence[float] | np.ndarray, what: str, largest: float = np.inf, unit: str = ""
+) -> np.ndarray:
     """The values as an array, or an error naming the first that is not a positive finite
     number up to ``largest`` (in ``unit``, such as " gf")."""
     array = np.asarray(values, dtype=float).reshape(-1)
@@ -51,12 +53,12 @@ def check_positive(values: Sequence[float], what: str, largest: float = np.inf, 
     return array
 
 
-def check_cofs(values: Sequence[float], what: str = "cofs") -> np.ndarray:
+def check_cofs(values: Sequence[float] | np.ndarray, what: str = "cofs") -> np.ndarray:
     """Coefficients of static friction in (0, MAX_COF], or an error naming the first that is not."""
     return check_positive(values, what, MAX_COF)
 
 
-def check_weights(values: Sequence[float], what: str = "weights") -> np.ndarray:
+def check_weights(values: Sequence[float] | np.ndarray, what: str = "weights") -> np.ndarray:
     """Object weights in (0, MAX_WEIGHT_GF] gf, or an error naming the first that is not."""
     return check_positive(values, what, MAX_WEIGHT_GF, " gf")
 
@@ -78,7 +80,9 @@ def slip_grips_gf(weights_gf: np.ndarray, cofs: np.ndarray, what: str = "cofs") 
 
 
 def check_lift(
-    weights_gf: Sequence[float], cofs: Sequence[float], names: tuple[str, str] = ("weights", "cofs")
+    weights_gf: Sequence[float] | np.ndarray,
+    cofs: Sequence[float] | np.ndarray,
+    names: tuple[str, str] = ("weights", "cofs"),
 ) -> tuple[np.ndarray, np.ndarray]:
     """The weights and CoFs of a lifting grid, checked: each in its range, at most MAX_GRID_POINTS
     pairs (the grid grows as their product), and every slip grip W / (2 mu) of the grid finite;
@@ -142,8 +146,8 @@ def lift_margins(
 
 def simulate_lift(
     system: FuzzySystem,
-    weights_gf: Sequence[float] = PAPER_WEIGHTS_GF,
-    cofs: Sequence[float] = PAPER_COFS,
+    weights_gf: Sequence[float] | np.ndarray = PAPER_WEIGHTS_GF,
+    cofs: Sequence[float] | np.ndarray = PAPER_COFS,
     output: str | None = None,
 ) -> pd.DataFrame:
     """The lifting derivation (Figure 14, Tables 7-8) on the grid of weights x CoFs, CoF-major;

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import pandas as pd
 
 from smds_cli.errors import SystemDefinitionError
@@ -119,7 +121,7 @@ def system_header(system: FuzzySystem) -> dict[str, object]:
     }
 
 
-def variable_records(system: FuzzySystem) -> list[dict[str, object]]:
+def variable_records(system: FuzzySystem) -> list[dict[str, Any]]:
     """Each variable with its range and terms as numbers (for JSON): range [low, high], params a list."""
     records = []
     for role, variables in (("input", system.inputs), ("output", system.outputs)):

@@ -135,7 +135,7 @@ def _crowded_marks(ax, summary: pd.DataFrame, styles) -> tuple[float, float, flo
         while frontier:
             for other in np.flatnonzero(near[frontier.pop()] & (group < 0)):
                 group[other] = start
-                frontier.append(other)
+                frontier.append(int(other))
     sizes = np.bincount(group, minlength=len(points))
     if sizes.max(initial=0) < 2:
         return None

@@ -6,7 +6,7 @@ from __future__ import annotations
 import re
 from collections import Counter
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
@@ -221,9 +221,10 @@ def draw(
         raise InputDataError(f"--{unused[0].replace('_', '-')}: not used by plot {kind}")
     if (quantity or "sm_gf") not in ("sm_gf", "sm_pct"):
         raise InputDataError(f"--quantity: expected sm_gf or sm_pct, but got {quantity!r}")
-    analysis = AnalysisOptions(**{name: given[name] for name in ANALYSIS_OPTIONS if given[name] is not None})
+    chosen: dict[str, Any] = {name: given[name] for name in ANALYSIS_OPTIONS if given[name] is not None}
+    analysis = AnalysisOptions(**chosen)
     rest = {name: value for name, value in given.items() if name not in ANALYSIS_OPTIONS}
-    defaults = {"fis": fis or "paper", "quantity": quantity or "sm_gf", "analysis": analysis}
+    defaults: dict[str, Any] = {"fis": fis or "paper", "quantity": quantity or "sm_gf", "analysis": analysis}
     target = check_figure_path(Path(out), file_format)
     return save_all(_draw(kind, target, **{**rest, **defaults}), look)
 
@@ -235,11 +236,12 @@ def _memberships(system, variable: str | None, out: Path) -> list[tuple[object, 
     if not chosen:
         names = brief_names([v.name for v in everything])
         raise InputDataError(f"no variable {shown(variable)} in {system.name} (it has {names})")
-    names = tuple(v.name for v in system.inputs)
+    input_names = tuple(v.name for v in system.inputs)
     if len(chosen) == 1:
-        return [(plot_memberships(everything[chosen[0]], input_names=names), out)]
+        return [(plot_memberships(everything[chosen[0]], input_names=input_names), out)]
     stems = file_stems([v.name for v in everything])
-    return [(plot_memberships(everything[k], input_names=names), out.with_name(f"{out.stem}_{stems[k]}{out.suffix}"))
+    named = input_names
+    return [(plot_memberships(everything[k], input_names=named), out.with_name(f"{out.stem}_{stems[k]}{out.suffix}"))
             for k in chosen]  # fmt: skip
 
 

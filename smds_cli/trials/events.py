@@ -191,7 +191,10 @@ def earliest_rise(
     return crossing
 
 
-_TINY = {"f": np.finfo(np.float32).tiny, "d": np.finfo(np.float64).tiny}  # by dtype.char
+_TINY: dict[str, float] = {
+    "f": float(np.finfo(np.float32).tiny),
+    "d": float(np.finfo(np.float64).tiny),
+}  # by dtype.char
 
 
 def _tiny(dtype: np.dtype) -> float:

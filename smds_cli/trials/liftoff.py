@@ -263,7 +263,7 @@ def detect_liftoff(
         weight_measured_gf=rest - air,
         weight_error_gf=weight_error_gf(noise, after, hold.stop - hold.start),
         noise=noise,
-        spikes=spikes,
+        spikes=int(spikes),
         fit_duration_s=float(time_s[found.stop - 1] - time_s[found.start]),
         rest_level_gf=rest,
         air_level_gf=air,

@@ -119,6 +119,7 @@ def state_at_liftoff(
     fn, fn_rate, fn_error = _grip(readings, channels, grip)
     two_mu = 2.0 * cof
     timing = liftoff.time_error_s
+    parts: tuple[float, ...]  # the margin's independent error parts, gf
     if "load_gf" in readings:  # F_t read at the instant: the timing error moves both
         ft = readings["load_gf"]
         ft_error = np.hypot(ft.error, _tare_error(channels, "load_gf"))

@@ -208,7 +208,7 @@ def usable_log(log: TrialLog) -> TrialLog:
     if _checked_fast(arrays, bounds):  # the usual log: nothing to drop, nothing to copy
         if all(a is b for a, b in zip(arrays, given.values())):
             return log
-        return replace(log, **dict(zip(names, arrays)))
+        return replace(log, **dict(zip(names, arrays)))  # type: ignore[arg-type]  # channels by name: arrays
     if any(a.ndim != 1 for a in arrays) or len({a.size for a in arrays}) > 1:
         shapes = ", ".join(str(a.shape) for a in arrays)
         raise TrialRejected("bad_rows", f"the log's channels are not series of one length (shapes {shapes})")
@@ -226,7 +226,7 @@ def usable_log(log: TrialLog) -> TrialLog:
             f"{dropped} of {data.shape[0]} rows have a missing, non-numeric or impossible value "
             f"(more than {MAX_BAD_ROW_FRACTION:.0%}; forces must lie within +-{MAX_READING_GF:g} gf)",
         )
-    data = data[~bad] if dropped else data
+    data = data[~bad] if bad is not None else data
     time_s = data[:, 0]
     steps = np.diff(time_s)
     if steps.size and not (steps > 0).all():
@@ -269,7 +269,7 @@ def _rig_log(body: bytes, columns: list[str], rig: Rig) -> TrialLog:
         read.pop("grip_thumb_gf"),
         read.pop("grip_index_gf"),
         read.pop("base_gf", None),
-        **{name: np.ascontiguousarray(values) for name, values in read.items()},
+        **{name: np.ascontiguousarray(values) for name, values in read.items()},  # type: ignore[arg-type]
     )
 
 
@@ -296,4 +296,5 @@ def read_log(path: str | os.PathLike, rig: Rig = PAPER_RIG) -> TrialLog:
     for column, (_, factor) in enumerate(sources, start=1):
         if factor != 1.0:
             data[:, column] *= factor
-    return usable_log(TrialLog(*np.ascontiguousarray(data.T), 0))
+    time_s, thumb_gf, index_gf, base_gf = np.ascontiguousarray(data.T)
+    return usable_log(TrialLog(time_s, thumb_gf, index_gf, base_gf, 0))

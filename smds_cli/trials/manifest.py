@@ -99,7 +99,9 @@ def read_manifest(folder: str | os.PathLike) -> Manifest:
         table[column] = table[column].fillna("").astype(str).str.strip()
     root = os.path.normpath(os.path.abspath(folder))
     real_root = os.path.realpath(root)
-    problems, seen, logs = {}, {}, {}
+    problems: dict = {}
+    seen: dict = {}
+    logs: dict = {}
     extra = table.attrs.get("extra_fields", {})
     for index, row in zip(table.index, table.to_dict(orient="records")):
         number = index + 2

@@ -170,10 +170,10 @@ def first_run(in_band: np.ndarray, dwell, start: int) -> int:
         position = at + int(np.argmin(run))  # every start before this sample's is cut short by it
     counts = np.concatenate(([0], np.cumsum(in_band[position:])))
     index = np.arange(position, in_band.size)
-    stop = index + int(dwell) if stops is None else stops[position:]
-    inside = stop <= in_band.size
+    ends: np.ndarray = index + int(dwell) if stops is None else stops[position:]
+    inside = ends <= in_band.size
     full = np.zeros(index.size, dtype=bool)
-    full[inside] = counts[stop[inside] - position] - counts[index[inside] - position] == stop[inside] - index[inside]
+    full[inside] = counts[ends[inside] - position] - counts[index[inside] - position] == ends[inside] - index[inside]
     first = int(np.argmax(full)) if full.size else 0
     return first + position if full.size and full[first] else -1
 

@@ -301,7 +301,11 @@ def measure_trial(
     warnings.append(_gap_warning(_gap_rejection(found, log.time_s, liftoff, (state.start, state.stop))))
     forces = _forces(log.time_s, channels, liftoff, options.grip)
     slip = float(slip_grip_force_gf(state.ft_gf, cof))
-    values = {"liftoff_source": liftoff.source, "liftoff_s": liftoff.time_s, "liftoff_error_s": liftoff.time_error_s}
+    values: dict = {
+        "liftoff_source": liftoff.source,
+        "liftoff_s": liftoff.time_s,
+        "liftoff_error_s": liftoff.time_error_s,
+    }
     values["weight_measured_gf"] = measured
     saturation = _saturation(log.time_s, channels, state.stop, options.limit_gf, warnings)
     if saturation:
@@ -313,7 +317,7 @@ def measure_trial(
     _margin_values(state, cof, status, values)
     values.update(timing_events(on_uniform_grid(forces) if timing.uneven else forces))
     hold_grip = _hold_grip(forces, channels, hold, options.limit_gf, warnings)
-    values.update(grip_load_ratio=values["fn_liftoff_gf"] / state.ft_gf, hold_grip_gf=hold_grip)
+    values.update(grip_load_ratio=float(values["fn_liftoff_gf"]) / state.ft_gf, hold_grip_gf=hold_grip)
     values.update(hold_sm_gf=hold_grip - slip, status=status, reason=reason)
     values["warnings"] = "; ".join(w for w in warnings if w)
     hold_s = (float(log.time_s[hold.start]), float(log.time_s[hold.stop - 1])) if hold.stop > hold.start else None

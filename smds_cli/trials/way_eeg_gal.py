@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -208,7 +208,7 @@ def _manifest_text(rows: list[dict], cof: dict[str, float]) -> str:
 
 
 def import_way_eeg_gal(
-    files: list[str | Path],
+    files: Sequence[str | Path],
     out: str | Path,
     cof: dict[str, float],
     progress: Callable[[int, int], None] | None = None,
