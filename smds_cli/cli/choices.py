@@ -1,52 +1,49 @@
-"""The command line's choices and the library defaults its ``--help`` shows, in plain Python.
+"""The command line's choices and the library defaults its ``--help`` shows.
 
 Every command module is imported to build ``smds --help``, ``smds --version`` and shell
-completion, so none may import numpy, pandas, scipy or matplotlib at its top: the library's
-modules that define these values do. They are repeated here and tests/cli/test_startup.py
-checks each against the library's own (a ``Literal``'s values, a default), so the two cannot
-drift apart unnoticed.
+completion, so none may import numpy, pandas, scipy or matplotlib at its top. The values come
+from each stage's ``defaults`` module (plain Python, where the library defines them once and
+imports them too), keyed here by the name the library also exports them under;
+tests/cli/test_startup.py checks those homes still give the same values and that nothing heavy
+is loaded.
 """
 
 from __future__ import annotations
 
 import enum
-from typing import Any
+from typing import Any, get_args
+
+from smds_cli.control import defaults as control
+from smds_cli.design import defaults as design
+from smds_cli.fuzzy import defaults as fuzzy
+from smds_cli.output import defaults as output
+from smds_cli.paper import defaults as paper
+from smds_cli.trials import defaults as trials
 
 # the library's Literal types, by their home
 CHOICES: dict[str, tuple[str, ...]] = {
-    "smds_cli.output.tables:Format": ("table", "csv", "json", "markdown", "latex"),
-    "smds_cli.trials.trial:GripChoice": ("thumb", "index", "mean", "min"),
-    "smds_cli.trials.trial:WeightSource": ("nominal", "measured"),
-    "smds_cli.trials.optimum:OlPolicy": ("any", "exclude"),
-    "smds_cli.trials.optimum:Estimator": ("lowest14", "quantile"),
-    "smds_cli.trials.traces:TraceShape": ("bell", "ramp"),
-    "smds_cli.trials.units:ForceUnit": ("gf", "N"),
-    "smds_cli.paper.plot_command:PlotKind": (
-        "memberships",
-        "surface",
-        "heatmap",
-        "loop",
-        "comparison",
-        "trial",
-        "margins",
-        "benchmark",
-    ),
-    "smds_cli.design.output_sets:SystemKind": ("mamdani", "sugeno"),
-    "smds_cli.fuzzy.export:ExportKind": ("c", "lut"),
-    "smds_cli.fuzzy.input_checks:OutOfRangePolicy": ("matlab", "clip", "nan", "error"),
+    "smds_cli.output.tables:Format": get_args(output.Format),
+    "smds_cli.trials.trial:GripChoice": get_args(trials.GripChoice),
+    "smds_cli.trials.trial:WeightSource": get_args(trials.WeightSource),
+    "smds_cli.trials.optimum:OlPolicy": get_args(trials.OlPolicy),
+    "smds_cli.trials.optimum:Estimator": get_args(trials.Estimator),
+    "smds_cli.trials.traces:TraceShape": get_args(trials.TraceShape),
+    "smds_cli.trials.units:ForceUnit": get_args(trials.ForceUnit),
+    "smds_cli.paper.plot_command:PlotKind": get_args(paper.PlotKind),
+    "smds_cli.design.output_sets:SystemKind": get_args(design.SystemKind),
+    "smds_cli.fuzzy.export:ExportKind": get_args(fuzzy.ExportKind),
+    "smds_cli.fuzzy.input_checks:OutOfRangePolicy": get_args(fuzzy.OutOfRangePolicy),
 }
 
 # the library's constants that options show as defaults or bounds, by their home
 DEFAULTS: dict[str, object] = {
-    "smds_cli.control.benchmark:DEFAULT_EPISODES": 20_000,
-    "smds_cli.control.benchmark:DEFAULT_REFERENCE": "paper",
-    "smds_cli.control.benchmark:MAX_EPISODES": 10_000_000,
-    "smds_cli.control.controllers:DEFAULT_CONTROLLERS": (
-        "paper,hybrid:paper,fixed:0.1,fixed:0.2,fixed:0.4,human,reactive,oracle"
-    ),
-    "smds_cli.control.scenarios:DEFAULT_SCENARIO": "everyday",
-    "smds_cli.control.scenarios:SCENARIO_NAMES": ("static", "calm", "everyday", "rough"),
-    "smds_cli.design.sets:MAX_BOOTSTRAP": 100_000,
+    "smds_cli.control.benchmark:DEFAULT_EPISODES": control.DEFAULT_EPISODES,
+    "smds_cli.control.benchmark:DEFAULT_REFERENCE": control.DEFAULT_REFERENCE,
+    "smds_cli.control.benchmark:MAX_EPISODES": control.MAX_EPISODES,
+    "smds_cli.control.controllers:DEFAULT_CONTROLLERS": control.DEFAULT_CONTROLLERS,
+    "smds_cli.control.scenarios:DEFAULT_SCENARIO": control.DEFAULT_SCENARIO,
+    "smds_cli.control.scenarios:SCENARIO_NAMES": control.SCENARIO_NAMES,
+    "smds_cli.design.sets:MAX_BOOTSTRAP": design.MAX_BOOTSTRAP,
 }
 
 

@@ -29,6 +29,7 @@ from smds_cli.control.controllers import (
     parse_controller,
     parse_controllers,
 )
+from smds_cli.control.defaults import DEFAULT_EPISODES, DEFAULT_REFERENCE, MAX_EPISODES
 from smds_cli.control.episode_table import episode_table
 from smds_cli.control.episodes import draw_episodes
 from smds_cli.control.scenarios import (
@@ -48,9 +49,6 @@ from smds_cli.workers import default_workers, map_in_order
 UNIT_EPISODES = 20_000  # episodes a worker runs at once, every controller on the same objects
 GRID_CELLS = 6_000_000  # episodes x hold control steps of a unit's hold grid (two float arrays of it)
 PARALLEL_FROM = 40_000  # controller-episodes; below this, worker processes cost more than they save
-DEFAULT_EPISODES = 20_000
-DEFAULT_REFERENCE = "paper"
-MAX_EPISODES = 10_000_000  # a run's episodes (about an hour here); its memory is the counts' alone
 MAX_KEPT_ROWS = 2_000_000  # controller-episodes whose rows are kept (--episodes-out, plot): about 1 GB
 TRADEOFF_MARGINS = (0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0)  # smds plot benchmark's curve
 

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from smds_cli.control.defaults import DEFAULT_CONTROLLERS
 from smds_cli.datasets import dataset_path
 from smds_cli.errors import InputDataError, SmdsError
 from smds_cli.fuzzy.inference import evaluate
@@ -29,7 +30,6 @@ from smds_cli.fuzzy.system import FuzzySystem
 from smds_cli.trials.human_table import read_human_table, usable_points
 from smds_cli.trials.margins import safety_margin_pct
 
-DEFAULT_CONTROLLERS = "paper,hybrid:paper,fixed:0.1,fixed:0.2,fixed:0.4,human,reactive,oracle"
 SERVO_SUFFIX = "+reactive"
 CONTROLLER_FORMS = (
     "paper (the paper's SMDS), a .fis or .json file, fixed:K (K x the slip grip, e.g. fixed:0.2), "

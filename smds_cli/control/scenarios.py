@@ -18,14 +18,13 @@ from typing import Any, Literal, get_args
 import numpy as np
 import pandas as pd
 
+from smds_cli.control.defaults import DEFAULT_SCENARIO, SCENARIO_NAMES
 from smds_cli.control.scenario_files import LongInteger, read_scenario_json, shown
 from smds_cli.control.transport import peak_acceleration_g
 from smds_cli.datasets import datasets_dir
 from smds_cli.errors import InputDataError
 
 DistributionKind = Literal["constant", "uniform", "log_uniform"]
-SCENARIO_NAMES = ("static", "calm", "everyday", "rough")
-DEFAULT_SCENARIO = "everyday"
 SENSOR_STEP_S = 0.001  # the slip sensor's reading period (Romano et al.'s 1 kHz loop) and the slide's time step
 
 

@@ -22,15 +22,14 @@ width, and each rule-table cell written with them as MATLAB rules (steps 3 and 6
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 
+from smds_cli.design.defaults import SystemKind
 from smds_cli.design.partitions import PAPER_NAMES
 from smds_cli.fuzzy.system import FuzzySystem, Rule, Term, Variable
 from smds_cli.trials.margins import round_half_away
 
-SystemKind = Literal["mamdani", "sugeno"]
 SYSTEM_KINDS: tuple[str, ...] = ("mamdani", "sugeno")
 SM_SETS = 7  # the paper's Sm_s sets, VVL to TMM
 RANGE_STEPS = 100  # MATLAB's 101 output samples

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from smds_cli.design.defaults import MAX_BOOTSTRAP
 from smds_cli.design.output_sets import SYSTEM_KINDS, SystemKind
 from smds_cli.design.partitions import optimal_clusters, partition, strictly_increasing
 from smds_cli.errors import DesignError, InputDataError, check_settings
@@ -21,7 +22,6 @@ from smds_cli.trials.trial_table import TrialTable
 
 FN_RESOLUTION_GF = 1.0  # Fn_s characteristic points are whole gf, as the paper's are
 MAX_SETS = 60  # Ft_s and Fn_s sets together: a table of at most 30 x 30 cells
-MAX_BOOTSTRAP = 100_000  # resampled designs, one linear program each (1000 take about 10 s)
 MATCH_TOLERANCE = 1e-9  # relative: a point's optimum from the trials must be the human table's to this
 
 

@@ -7,17 +7,16 @@ import os
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
 
 from smds_cli.errors import OutputError, SystemDefinitionError
 from smds_cli.files import check_output_file, check_output_folder, write_texts_together
 from smds_cli.fuzzy.c_export import c_files
 from smds_cli.fuzzy.c_lookup_table import lut_c_files
 from smds_cli.fuzzy.c_source import REALS
+from smds_cli.fuzzy.defaults import ExportKind
 from smds_cli.fuzzy.lookup_table import LookupTable, Progress, build_lookup_table
 from smds_cli.fuzzy.system import FuzzySystem
 
-ExportKind = Literal["c", "lut"]
 EXPORT_KINDS: tuple[str, ...] = ("c", "lut")
 
 

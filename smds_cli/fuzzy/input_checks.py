@@ -19,17 +19,17 @@ import numbers
 import warnings
 from collections import Counter
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Literal, get_args
+from typing import TYPE_CHECKING, get_args
 
 import numpy as np
 import pandas as pd
 
 from smds_cli.errors import InputDataError, InputRangeWarning, NoRuleFiredWarning, brief_names, shown
+from smds_cli.fuzzy.defaults import OutOfRangePolicy
 
 if TYPE_CHECKING:
     from smds_cli.fuzzy.system import FuzzySystem
 
-OutOfRangePolicy = Literal["matlab", "clip", "nan", "error"]
 OUT_OF_RANGE_POLICIES: tuple[str, ...] = get_args(OutOfRangePolicy)
 _DONE = {"matlab": "evaluated as they are", "clip": "clipped to the range", "nan": "outputs set to NaN"}
 

@@ -8,16 +8,15 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Literal
 
 import numpy as np
 import pandas as pd
 
 from smds_cli.files import csv_text as to_csv
+from smds_cli.output.defaults import Format  # noqa: F401  (re-exported: defined once there)
 from smds_cli.output.labels import label
 from smds_cli.trials.margins import round_half_away
 
-Format = Literal["table", "csv", "json", "markdown", "latex"]
 MAX_PAGE_COLUMNS = 10  # columns of small numbers that fit a portrait page in Markdown or LaTeX
 LARGEST_PRINTED = 1e15  # cells at least this large (or infinite) are shown in six significant digits
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import re
 from collections import Counter
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -33,6 +33,7 @@ from smds_cli.output.figures import (
     plot_trial,
 )
 from smds_cli.paper.comparison import compare
+from smds_cli.paper.defaults import PlotKind  # noqa: F401  (re-exported: defined once there)
 from smds_cli.trials.analysis import analyse_trial_set
 from smds_cli.trials.human_table import read_human_table
 from smds_cli.trials.logs import read_log
@@ -40,9 +41,6 @@ from smds_cli.trials.manifest import read_manifest
 from smds_cli.trials.rig import trial_set_rig
 from smds_cli.trials.trial import AnalysisOptions, measure_trial
 from smds_cli.user_tables import read_csv_table
-
-PlotKind = Literal["memberships", "surface", "heatmap", "loop", "comparison", "trial", "margins", "benchmark"]
-
 
 ANALYSIS_OPTIONS = ("baseline_s", "hold_s", "grip")  # as smds analyze's, so a figure shows what it measured
 

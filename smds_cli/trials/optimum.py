@@ -6,18 +6,17 @@ when the margins carry noise."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, get_args
+from typing import get_args
 
 import numpy as np
 import pandas as pd
 
 from smds_cli.errors import TrialSetError, check_settings
 from smds_cli.trials.bootstrap import check_resamples, point_intervals
+from smds_cli.trials.defaults import Estimator, OlPolicy
 from smds_cli.trials.human_table import HUMAN_COLUMNS, INTERVAL_COLUMNS
 from smds_cli.trials.margins import lower_quantile, lowest_weighted_average, safety_margin_pct
 
-OlPolicy = Literal["any", "exclude"]
-Estimator = Literal["lowest14", "quantile"]
 ESTIMATORS: tuple[str, ...] = get_args(Estimator)
 
 OPTIMUM_COLUMNS = HUMAN_COLUMNS + ["n_saturated", "n_rejected", "note"]

@@ -16,14 +16,13 @@ Every trace is built so that the grip at lift-off is exactly the planted F_nm = 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from scipy.special import betainc, betaincinv
 
+from smds_cli.trials.defaults import TraceShape
 from smds_cli.trials.margins import slip_grip_force_gf
 
-TraceShape = Literal["bell", "ramp"]
 PUTDOWN_S = 0.3  # the object goes back onto the base over this long
 
 

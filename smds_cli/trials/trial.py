@@ -11,7 +11,6 @@ have: the object would slip); or a rejection (``no_baseline``, ``no_liftoff``, `
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 
@@ -19,6 +18,7 @@ from smds_cli.errors import TrialRejected, TrialSetError, check_settings
 from smds_cli.trials import defaults
 from smds_cli.trials.baseline import baseline_samples
 from smds_cli.trials.channels import Channels, prepare_channels
+from smds_cli.trials.defaults import GripChoice, WeightSource
 from smds_cli.trials.events import TIMING_COLUMNS, Forces, timing_events
 from smds_cli.trials.liftoff import Liftoff, level_error
 from smds_cli.trials.liftoff_state import LiftoffState, find_liftoff, liftoff_source, state_at_liftoff
@@ -26,9 +26,6 @@ from smds_cli.trials.logs import TrialLog, usable_log
 from smds_cli.trials.margins import safety_margin_pct, slip_grip_force_gf
 from smds_cli.trials.optimum import OptimumOptions
 from smds_cli.trials.sampling import Gap, gaps, on_uniform_grid, overlapping, rate_problem, time_base
-
-GripChoice = Literal["thumb", "index", "mean", "min"]
-WeightSource = Literal["nominal", "measured"]
 
 NEAR_LIMIT_SHARE = 0.97  # a grip reading this close to the limit before lift-off is warned of
 WEIGHT_WARNING_SHARE = 0.02  # a measured weight this far from the nominal one is warned of

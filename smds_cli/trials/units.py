@@ -8,15 +8,15 @@ refuses a table that gives one quantity in both.
 
 from __future__ import annotations
 
-from typing import Literal, get_args
+from typing import get_args
 
 import numpy as np
 import pandas as pd
 
 from smds_cli.errors import SmdsError
+from smds_cli.trials.defaults import ForceUnit
 from smds_cli.trials.rig import GF_PER_NEWTON
 
-ForceUnit = Literal["gf", "N"]
 FORCE_UNITS: tuple[str, ...] = get_args(ForceUnit)
 SUFFIXES = {"gf": ("_gf", "_gfs"), "N": ("_N", "_Ns")}  # a force, a force rate
 
