@@ -178,22 +178,8 @@ def detect_position_liftoff(
         )
     onset, error, bias, start, end = hinge_onset(time_s, position_m, rise, noise_m, POSITION_MODEL)
     down = first_run(position_m <= rest + band, dwell_stops(time_s, timing, DWELL_S, MIN_DWELL_SAMPLES), rise)
-    first = int(np.searchsorted(time_s, onset, side="right"))
-    return Liftoff(
-        source="position",
-        time_s=onset,
-        time_error_s=error,
-        bias_error_s=bias,
-        fit_start=start,
-        fit_stop=end,
-        plateau_stop=down if down > 0 else time_s.size,
-        hold_start=first,
-        hold_stop=max(window_end(time_s, first, hold_s, timing.period_s), first + 1),
-        weight_measured_gf=float("nan"),
-        weight_error_gf=float("nan"),
-        noise=noise_m,
-        fit_duration_s=float(time_s[end - 1] - time_s[start]),
-    )
+    fit = (onset, error, bias, start, end)
+    return _motion_liftoff("position", time_s, fit, down if down > 0 else time_s.size, hold_s, noise_m, timing)
 
 
 def detect_acceleration_liftoff(
@@ -205,16 +191,26 @@ def detect_acceleration_liftoff(
     rise = first_run(acceleration > rest + band, dwell_stops(time_s, timing, DWELL_S, MIN_DWELL_SAMPLES), max(after, 1))
     if rise < 0:
         raise TrialRejected("no_liftoff", f"the object's acceleration never rises above rest (by {band:.2g} m/s^2)")
-    onset, error, bias, start, end = hinge_onset(time_s, acceleration, rise, noise, ACCELERATION_MODEL)
+    fit = hinge_onset(time_s, acceleration, rise, noise, ACCELERATION_MODEL)
+    # An accelerometer cannot tell a put-down: the in-air plateau runs to the log's end.
+    return _motion_liftoff("acceleration", time_s, fit, time_s.size, hold_s, noise, timing)
+
+
+def _motion_liftoff(
+    source: str, time_s: np.ndarray, fit: tuple, plateau_stop: int, hold_s: float, noise: float, timing: TimeBase
+) -> Liftoff:
+    """The Liftoff of a motion sensor's hinge fit ``(onset, error, bias, start, end)``: the hold
+    from the first sample after the onset, no weight measured (no base cell)."""
+    onset, error, bias, start, end = fit
     first = int(np.searchsorted(time_s, onset, side="right"))
     return Liftoff(
-        source="acceleration",
+        source=source,
         time_s=onset,
         time_error_s=error,
         bias_error_s=bias,
         fit_start=start,
         fit_stop=end,
-        plateau_stop=time_s.size,
+        plateau_stop=plateau_stop,
         hold_start=first,
         hold_stop=max(window_end(time_s, first, hold_s, timing.period_s), first + 1),
         weight_measured_gf=float("nan"),
