@@ -47,21 +47,33 @@ def formula_set(folder: Path, trials: list[tuple[str, str, float, float, float, 
     """A trial set written from formulas (tests/trials/shapes.py): one log per (trial_id, subject,
     weight_gf, cof, thumb margin, index margin), each digit reading the slip grip W / (2 mu) plus
     its margin at lift-off, at 500 Hz with 0.05 gf of noise."""
-    from tests.trials.shapes import Profile, Trace, grip_scaled, sample
+    from tests.trials.shapes import sample
 
-    rows = []
-    for k, (trial_id, subject, weight, cof, thumb_margin, index_margin) in enumerate(trials):
-        load = Profile("minjerk", 0.45, 0.8, 1.3 * weight)
-        liftoff_s = load.when(weight)
-        slip = weight / (2.0 * cof)
-        thumb = grip_scaled(Profile("minjerk", 0.40, 1.0, 1.0), liftoff_s, slip + thumb_margin)
-        index = grip_scaled(Profile("minjerk", 0.41, 0.99, 1.0), liftoff_s, slip + index_margin)
-        log = sample(Trace(load, thumb, index, weight), 500, 2.0, 0.05, seed=k)
+    for k, (trial_id, _, *formula) in enumerate(trials):
+        log = sample(_formula_trace(*formula), 500, 2.0, 0.05, seed=k)
         write_log(folder / "logs" / f"{trial_id}.csv", log)
-        rows.append((trial_id, subject, weight, cof, k + 1, f"logs/{trial_id}.csv"))
-    pd.DataFrame(rows, columns=["trial_id", "subject", "weight_gf", "cof", "repetition", "file"]).to_csv(
-        folder / "trials.csv", index=False
-    )
+    return _write_manifest(folder, trials)
+
+
+def _formula_trace(weight: float, cof: float, thumb_margin: float, index_margin: float):
+    """One formula trial's trace: a minimum-jerk load to 1.3 W, each digit's grip reaching the
+    slip grip W / (2 mu) plus its margin at lift-off."""
+    from tests.trials.shapes import Profile, Trace, grip_scaled
+
+    load = Profile("minjerk", 0.45, 0.8, 1.3 * weight)
+    liftoff_s = load.when(weight)
+    slip = weight / (2.0 * cof)
+    thumb = grip_scaled(Profile("minjerk", 0.40, 1.0, 1.0), liftoff_s, slip + thumb_margin)
+    index = grip_scaled(Profile("minjerk", 0.41, 0.99, 1.0), liftoff_s, slip + index_margin)
+    return Trace(load, thumb, index, weight)
+
+
+def _write_manifest(folder: Path, trials: list[tuple[str, str, float, float, float, float]]) -> Path:
+    """``trials.csv`` naming each trial's log ``logs/TRIAL_ID.csv``, repetitions numbered in order."""
+    rows = [(trial_id, subject, weight, cof, k + 1, f"logs/{trial_id}.csv")
+            for k, (trial_id, subject, weight, cof, *_) in enumerate(trials)]  # fmt: skip
+    columns = ["trial_id", "subject", "weight_gf", "cof", "repetition", "file"]
+    pd.DataFrame(rows, columns=columns).to_csv(folder / "trials.csv", index=False)
     return folder
 
 
@@ -87,19 +99,13 @@ def instrumented_set(
     so (``liftoff``: its source, default the rig's first)."""
     import json
 
+    from smds_cli.trials.rig import GF_PER_NEWTON
     from tests.trials.instrumented import Lift, sample_lift
-    from tests.trials.shapes import Profile, Trace, grip_scaled
 
-    rows = []
-    for k, (trial_id, subject, weight, cof, thumb_margin, index_margin) in enumerate(trials):
-        load = Profile("minjerk", 0.45, 0.8, 1.3 * weight)
-        liftoff_s = load.when(weight)
-        slip = weight / (2.0 * cof)
-        thumb = grip_scaled(Profile("minjerk", 0.40, 1.0, 1.0), liftoff_s, slip + thumb_margin)
-        index = grip_scaled(Profile("minjerk", 0.41, 0.99, 1.0), liftoff_s, slip + index_margin)
-        lift = Lift(Trace(load, thumb, index, weight), thumb_share=0.5)
+    for k, (trial_id, _, *formula) in enumerate(trials):
+        lift = Lift(_formula_trace(*formula), thumb_share=0.5)
         log = sample_lift(lift, 500, 2.0, 0.05, 1e-5, seed=k, channels=("load", "position"))
-        newtons = 1.0 / 101.9716
+        newtons = 1.0 / GF_PER_NEWTON
         table = pd.DataFrame(
             {
                 "t_ms": log.time_s * 1000.0,
@@ -112,10 +118,7 @@ def instrumented_set(
         )
         (folder / "logs").mkdir(parents=True, exist_ok=True)
         table.to_csv(folder / "logs" / f"{trial_id}.csv", index=False, float_format="%.9g")
-        rows.append((trial_id, subject, weight, cof, k + 1, f"logs/{trial_id}.csv"))
-    pd.DataFrame(rows, columns=["trial_id", "subject", "weight_gf", "cof", "repetition", "file"]).to_csv(
-        folder / "trials.csv", index=False
-    )
+    _write_manifest(folder, trials)
     rig = dict(INSTRUMENTED_RIG, **({"liftoff": liftoff} if liftoff else {}))
     (folder / "rig.json").write_text(json.dumps(rig, indent=2))
     return folder

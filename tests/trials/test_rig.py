@@ -8,19 +8,11 @@ import pytest
 from smds_cli.errors import TrialRejected, TrialSetError
 from smds_cli.trials.logs import read_log
 from smds_cli.trials.rig import GF_PER_NEWTON, PAPER_RIG, read_rig, rig_from_dict, trial_set_rig
+from tests.demo_sets import INSTRUMENTED_RIG
 
-INSTRUMENTED = {
-    "format": "smds-rig",
-    "name": "two plates and a height sensor",
-    "time": {"column": "t", "units": "ms"},
-    "channels": [
-        {"kind": "grip", "digit": "index", "column": "FZ1", "units": "N", "sign": -1},
-        {"kind": "grip", "digit": "thumb", "column": "FZ2", "units": "N", "sign": -1},
-        {"kind": "load", "digit": "index", "column": "FX1", "units": "N"},
-        {"kind": "load", "digit": "thumb", "column": "FX2", "units": "N"},
-        {"kind": "position", "column": "Pz1", "units": "cm"},
-    ],
-}
+# The demo sets' instrumented rig (tests/demo_sets.py), its time column named "t" here.
+INSTRUMENTED = {"format": "smds-rig", **INSTRUMENTED_RIG, "name": "two plates and a height sensor",
+                "time": {"column": "t", "units": "ms"}}  # fmt: skip
 
 
 def with_channel(number: int, **changes) -> dict:
