@@ -22,10 +22,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from smds_cli.trials.trial import analyse_log  # noqa: E402
-from tests.trials.instrumented import Lift, sample_lift  # noqa: E402
-from tests.trials.shapes import random_trace, sample  # noqa: E402
+from tests.trials.instrumented import CALIBRATION_CHANNELS as SOURCES  # noqa: E402
+from tests.trials.instrumented import calibration_log, calibration_trace  # noqa: E402
 
-SOURCES = {"base": None, "load": ("load",), "position": ("load", "position")}
 NOISES = (0.0, 0.5, 1.0, 2.0)
 RATES = (200.0, 500.0, 1000.0, 2000.0)
 
@@ -36,16 +35,8 @@ def cell(source: str, noise: float, rate: float, traces: int, seed: int) -> np.n
     rng = np.random.default_rng(seed)
     rows = []
     for k in range(traces):
-        weight, cof = float(rng.choice([100.0, 300.0, 500.0])), float(rng.choice([0.28, 0.55, 1.0]))
-        margin = float(rng.uniform(5.0, 40.0))
-        trace = random_trace(rng, weight, cof, margin)
-        if SOURCES[source] is None:
-            log = sample(trace, rate, trace.liftoff_s + 0.8, noise, seed=k)
-        else:
-            log = sample_lift(
-                Lift(trace), rate, trace.liftoff_s + 0.8, noise, noise * 2e-5, seed=k, channels=SOURCES[source]
-            )
-        result = analyse_log(log, weight, cof)
+        weight, cof, margin, trace = calibration_trace(rng)
+        result = analyse_log(calibration_log(trace, source, rate, noise, k), weight, cof)
         if result["status"] != "ok":
             continue
         rows.append(

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from smds_cli.cli.app import FormatOption, handle_errors
+from smds_cli.cli.app import FormatOption, handle_errors, options_for
 from smds_cli.cli.console import (
     GripChoice,
     OlPolicy,
@@ -18,7 +18,7 @@ from smds_cli.cli.console import (
     emit,
     progress_bar,
 )
-from smds_cli.errors import InputDataError, SmdsError
+from smds_cli.errors import InputDataError
 from smds_cli.trials import defaults  # plain constants: light enough for --help
 
 if TYPE_CHECKING:  # the library loads when a command runs, not for --help (cli/choices.py)
@@ -78,16 +78,9 @@ def _weight_in_newtons(column: str) -> str:
     """A weight's column heading ("300 gf") in newtons ("2.942 N")."""
     if not column.endswith(" gf"):
         return column
-    return f"{float(column[:-3]) / 101.9716:.4g} N"
+    from smds_cli.trials.rig import GF_PER_NEWTON
 
-
-def _option_error(error: SmdsError) -> InputDataError:
-    """A library setting's name in an error turned into the command's flag."""
-    text = str(error)
-    for name, flag in FLAGS.items():
-        if text.startswith(name + " "):
-            return InputDataError(flag + text[len(name) :])
-    return InputDataError(text)
+    return f"{float(column[:-3]) / GF_PER_NEWTON:.4g} N"
 
 
 EstimatorChoice = choices("EstimatorChoice", "smds_cli.trials.optimum:Estimator")
@@ -174,14 +167,12 @@ def analyze(
     from smds_cli.trials.analysis import AnalysisOptions, analyse_trial_set, write_analysis
     from smds_cli.trials.units import in_unit
 
-    try:
+    with options_for({f"{name} ": f"{flag} " for name, flag in FLAGS.items()}):  # the library's names: flags
         options = AnalysisOptions(baseline_s=baseline_s, hold_s=hold_s, weight_tolerance=weight_tolerance,
                                   keep_implausible=keep_implausible, grip=grip.value, weight_source=weight_source.value,
                                   limit_gf=limit_gf, resolution_gf=resolution_gf, lowest=lowest,
                                   ol_policy=ol_policy.value, estimator=estimator.value, bootstrap=bootstrap,
                                   seed=seed)  # fmt: skip
-    except SmdsError as error:
-        raise _option_error(error) from None
     check_output_folder(out, [trial_set])  # before reading a log, not after
     with progress_bar("reading logs") as update:
         result = analyse_trial_set(trial_set, options, update, rig=rig)

@@ -130,3 +130,28 @@ def lift_from(trace: Trace, **choices) -> Lift:
 
 def profile_at(kind: str, onset_s: float, duration_s: float, amplitude_gf: float) -> Profile:
     return Profile(kind, onset_s, duration_s, amplitude_gf)
+
+
+CALIBRATION_CHANNELS = {"base": None, "load": ("load",), "position": ("load", "position")}
+
+
+def calibration_trace(rng: np.random.Generator) -> tuple[float, float, float, Trace]:
+    """One calibration trial's (weight_gf, cof, planted margin, trace): a random shape family
+    (tests/trials/shapes.py) at 100-500 gf, CoF 0.28-1, 5-40 gf of margin."""
+    from tests.trials.shapes import random_trace
+
+    weight, cof = float(rng.choice([100.0, 300.0, 500.0])), float(rng.choice([0.28, 0.55, 1.0]))
+    margin = float(rng.uniform(5.0, 40.0))
+    return weight, cof, margin, random_trace(rng, weight, cof, margin)
+
+
+def calibration_log(trace: Trace, source: str, rate_hz: float, noise_gf: float, seed: int) -> TrialLog:
+    """The trace as ``source``'s rig records it (a base cell, or load sensors and a height sensor),
+    0.8 s past lift-off, the height's noise 2e-5 m per gf of force noise."""
+    from tests.trials.shapes import sample
+
+    end_s = trace.liftoff_s + 0.8
+    if CALIBRATION_CHANNELS[source] is None:
+        return sample(trace, rate_hz, end_s, noise_gf, seed=seed)
+    return sample_lift(Lift(trace), rate_hz, end_s, noise_gf, noise_gf * 2e-5, seed=seed,
+                       channels=CALIBRATION_CHANNELS[source])  # fmt: skip

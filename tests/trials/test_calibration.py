@@ -8,11 +8,9 @@ import pytest
 
 from smds_cli.trials.trial import analyse_log
 
-from .instrumented import Lift, sample_lift
-from .shapes import random_trace, sample
+from .instrumented import calibration_log, calibration_trace
 
 TRACES = 400
-CHANNELS = {"load": ("load",), "position": ("load", "position")}
 
 
 def coverage(source: str, seed: int, count: int) -> tuple[float, float]:
@@ -21,16 +19,9 @@ def coverage(source: str, seed: int, count: int) -> tuple[float, float]:
     rng = np.random.default_rng(seed)
     within = []
     for k in range(count):
-        weight, cof = float(rng.choice([100.0, 300.0, 500.0])), float(rng.choice([0.28, 0.55, 1.0]))
-        margin = float(rng.uniform(5.0, 40.0))
-        trace = random_trace(rng, weight, cof, margin)
+        weight, cof, margin, trace = calibration_trace(rng)
         noise, rate = float(rng.choice([0.0, 0.5, 1.0, 2.0])), float(rng.choice([200.0, 500.0, 1000.0, 2000.0]))
-        if source == "base":
-            log = sample(trace, rate, trace.liftoff_s + 0.8, noise, seed=k)
-        else:
-            log = sample_lift(Lift(trace), rate, trace.liftoff_s + 0.8, noise, noise * 2e-5, seed=k,
-                              channels=CHANNELS[source])  # fmt: skip
-        result = analyse_log(log, weight, cof)
+        result = analyse_log(calibration_log(trace, source, rate, noise, k), weight, cof)
         assert result["status"] == "ok", result["reason"]
         within.append(
             (
