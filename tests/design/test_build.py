@@ -300,6 +300,17 @@ def paper_trials(human, subject_offsets_gf=None, repetition_offsets_gf=(-1, 0, 0
     )
 
 
+def quantile_table(human: pd.DataFrame, trials, quantile: float) -> pd.DataFrame:
+    """The human table with each ok point's Sm the lower ``quantile`` of its ok trials' margins
+    (truth for the subject bootstrap's estimator: trials.margins.lower_quantile itself)."""
+    ok = trials.ok
+    table = human.copy()
+    for index, point in human[human["status"] == "ok"].iterrows():
+        at = ok[(ok["weight_gf"] == point.weight_gf) & (ok["cof"] == point.cof)]["sm_gf"].to_numpy()
+        table.loc[index, "sm_gf"] = lower_quantile(at, quantile)
+    return table
+
+
 def test_identical_subjects_give_zero_spread(human, paper_system):
     # Every subject lifts with Table 3 + (-1, 0, 0, 1, 2) gf: the lowest-14 average of those
     # margins is Table 3 + (-1 + 0 + 0 + 1 + 2) / 5 = Table 3 + 0.4 gf, and any draw of the
@@ -322,11 +333,7 @@ def test_the_subject_spread_is_seeded_and_takes_the_estimator(human, paper_syste
     # Subjects lift 0-13 gf above Table 3: resamples differ, so the spread is not zero, the same
     # seed repeats it and another seed does not.
     trials = paper_trials(human, subject_offsets_gf=np.arange(14))
-    ok = trials.ok
-    robust = human.copy()
-    for index, point in human[human["status"] == "ok"].iterrows():
-        at = ok[(ok["weight_gf"] == point.weight_gf) & (ok["cof"] == point.cof)]["sm_gf"].to_numpy()
-        robust.loc[index, "sm_gf"] = lower_quantile(at, 0.2)
+    robust = quantile_table(human, trials, 0.2)
     settings = DesignSettings(bootstrap=5, seed=1, estimator="quantile")
     first, again = (build_fis(robust, settings, None, trials=trials) for _ in range(2))
     other = build_fis(robust, DesignSettings(bootstrap=5, seed=2, estimator="quantile"), None, trials=trials)
@@ -393,11 +400,7 @@ def test_the_subject_bootstrap_reduces_trials_as_the_table_was_reduced(human, pa
     # say so (optimum quantile 0.5) and it is accepted; the paper's default quantile (0.2) does
     # not give the table's values and is refused, as it was silently assumed before.
     trials = paper_trials(human, subject_offsets_gf=np.arange(14))
-    ok = trials.ok
-    median_table = human.copy()
-    for index, point in human[human["status"] == "ok"].iterrows():
-        at = ok[(ok["weight_gf"] == point.weight_gf) & (ok["cof"] == point.cof)]["sm_gf"].to_numpy()
-        median_table.loc[index, "sm_gf"] = lower_quantile(at, 0.5)
+    median_table = quantile_table(human, trials, 0.5)
     stated = DesignSettings(bootstrap=5, seed=1, estimator="quantile", optimum=OptimumOptions(quantile=0.5))
     design = build_fis(median_table, stated, None, trials=trials)
     assert (design.spread["sd_sm_gf"] > 0).all()
